@@ -6,6 +6,7 @@
 
 use ringcenter_presets::{load_part, load_station, PartPreset};
 use ringcenter_runner::run::{random_offset, run_cycle, RunSpec};
+use ringcenter_station::events::Fault;
 use ringcenter_station::CycleConfig;
 
 /// (centred, mean pushes) over `n` seeded cycles.
@@ -57,11 +58,37 @@ fn light_part_friction_40_percent_high() {
     gate("thesis-part-1", 1.4, 6);
 }
 
-/// Not met: 0/6 either way. At mu_k 0.068 the probe's 0.69 N gauging force (collapsed at the
-/// pusher face) exceeds the part's 0.51 N kinetic friction, and the planner's model, with that
-/// force held constant, never lets the part stop: its estimate floors at 0.133.
+/// Not met, and not possible on this station: at mu_k 0.068 the part's kinetic friction
+/// (0.51 N) is below the probe's gauging force at the pusher face (0.69 N), so after every push
+/// the probe drives it on for millimetres (its static friction, 0.68 N, does not even hold it
+/// against the probe there). The thesis sizes the station by the same rule (ch. 3: 0.5 kg is the
+/// smallest part at mu_s 0.15 for the 0.7 N gauge). What the cycle does instead is tested below.
 #[test]
 #[ignore]
 fn light_part_friction_40_percent_low() {
     gate("thesis-part-1", 0.6, 6);
+}
+
+/// Outside the envelope the cycle stops with a fault that says why, after the first push that
+/// made the offset worse by a millimetre, instead of pushing on until the probe loses the part
+/// (before `Fault::PartRunsAway`, seeds 5000-5005 ended in probe_over_range after 7-10 pushes
+/// with the part 0.37-0.82 m away: pushed out past the largest offset at 60 rpm, it slid off).
+#[test]
+fn light_part_below_the_probe_force_faults_as_running_away() {
+    let station = load_station("thesis-prototype").unwrap();
+    let p = load_part("thesis-part-1").unwrap();
+    let truth = PartPreset { mu_static: p.mu_static * 0.6, mu_kinetic: p.mu_kinetic.map(|m| m * 0.6), ..p.clone() };
+    let config = CycleConfig::new(&station, &p);
+    for k in 0..3 {
+        let seed = 5000 + k;
+        let (offset, direction) = random_offset(seed, 1e-3, 20e-3);
+        let spec = RunSpec { station: station.clone(), part: p.clone(), true_part: Some(truth.clone()), config: config.clone(), seed, offset, direction, pacing: Default::default() };
+        let out = run_cycle(&spec).unwrap();
+        match &out.result.fault {
+            Some(Fault::PartRunsAway { detail }) => assert!(detail.contains("0.69 N"), "{detail}"),
+            other => panic!("seed {seed}: expected part_runs_away, got {other:?}"),
+        }
+        assert!(out.result.pushes <= 8, "seed {seed}: {} pushes before the fault", out.result.pushes);
+        assert!(out.final_offset_true() < 25e-3, "seed {seed}: part left {:.1} mm off", out.final_offset_true() * 1e3);
+    }
 }

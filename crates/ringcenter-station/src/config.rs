@@ -59,6 +59,13 @@ pub struct CycleConfig {
     pub mu_kinetic: f64,
     /// Largest offset a loaded part may have, m: sets the approach clearance.
     pub max_offset: f64,
+    /// A push that leaves the part this much further off centre than it found it faults the
+    /// cycle (`Fault::PartRunsAway`), m. Nominal cycles of the four thesis parts, also at
+    /// +-40 % friction where they centre, never grow the offset by more than 40 um in a push
+    /// (a fine push's overshoot); a light part whose kinetic friction is below the probe's
+    /// force at the pusher face grows it by 1.7-35 mm, and at that point it is no longer
+    /// the push that moves it. The limit sits far from both.
+    pub runaway_growth: f64,
     /// Plunger extension at the pusher face as the controller believes it, m (calibration;
     /// `--following-gap-error-um` mis-calibrates it for the adaptation experiment).
     pub face_extension: f64,
@@ -228,6 +235,7 @@ impl CycleConfig {
             mu_static: mu,
             mu_kinetic: 0.75 * mu,
             max_offset: 25e-3,
+            runaway_growth: 1e-3,
             face_extension: station.probe.face_extension_mm * 1e-3,
             follow_set_point: stroke / 2.0,
             follow_kp: gains.follow_kp,

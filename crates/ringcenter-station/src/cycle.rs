@@ -615,6 +615,19 @@ impl Cycle {
             let dot = planned[0] * mv[0] + planned[1] * mv[1];
             let angular_error = cross.atan2(dot);
             self.log.push(t, Event::PushJudged { number, offset_after: e.offset, direction_after: e.direction, angular_error });
+            if e.offset > before.offset + self.cfg.runaway_growth {
+                let probe = self.cfg.reaction.bias_force;
+                let detail = format!(
+                    "push {number} found the part {:.3} mm off centre and left it {:.3} mm off: \
+                     its friction does not stop it against the probe's {probe:.2} N at the pusher face \
+                     (a part can be centred only if mu_k m g exceeds that; nominal mu_k m g = {:.2} N)",
+                    before.offset * 1e3,
+                    e.offset * 1e3,
+                    self.cfg.mu_kinetic * self.cfg.part_mass * ringcenter_core::planning::G
+                );
+                self.fail(t, Fault::PartRunsAway { detail }, station);
+                return;
+            }
             // A push that broke the part loose and threw it further than asked by more than
             // the tolerance shows the smallest move: learn it up (never down).
             let moved = mv[0].hypot(mv[1]);

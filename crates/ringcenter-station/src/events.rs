@@ -37,6 +37,9 @@ pub enum Fault {
     EStop,
     NoPart { detail: String },
     PartSlipped { detail: String },
+    /// A push left the part much further off centre than it found it: friction could not stop
+    /// it against the probe's gauging force (the station's envelope, thesis ch. 3).
+    PartRunsAway { detail: String },
     ProbeOverRange,
     SensorFault { detail: String },
     TooManyPushes { pushes: usize },
@@ -53,6 +56,7 @@ impl Fault {
             Fault::EStop => "estop",
             Fault::NoPart { .. } => "no_part",
             Fault::PartSlipped { .. } => "part_slipped",
+            Fault::PartRunsAway { .. } => "part_runs_away",
             Fault::ProbeOverRange => "probe_over_range",
             Fault::SensorFault { .. } => "sensor_fault",
             Fault::TooManyPushes { .. } => "too_many_pushes",
