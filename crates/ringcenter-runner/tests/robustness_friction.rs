@@ -1,8 +1,8 @@
 //! Robustness to the true friction (issue 5): the controller keeps its nominal mu_s 0.15 while
 //! the twin's part has its preset friction scaled by 0.6 or 1.4 (mu_k with it). With live
 //! friction estimation every cycle should centre and need fewer pushes than without it.
-//! Measured on 6-cycle batches (`examples/robust.rs`, seed 5), only part 4 at 0.6 meets that;
-//! the other bands are kept ignored here with their figures (docs/cycle.md, issue 5 section).
+//! Measured on 6-cycle batches (`examples/robust.rs`, seed 5), part 4 meets that both ways;
+//! part 1 does not (ignored below with the figures and reasons; docs/cycle.md, issue 5).
 
 use ringcenter_presets::{load_part, load_station, PartPreset};
 use ringcenter_runner::run::{random_offset, run_cycle, RunSpec};
@@ -43,10 +43,10 @@ fn heavy_part_friction_40_percent_low() {
     gate("thesis-part-4", 0.6, 3);
 }
 
-/// Not met: 3/6 centred either way, 12.2 pushes off and 18.3 on (the estimate runs 45% low:
-/// the planner's model lacks the slide's compliance, docs/shaping.md).
+/// Off 5/6 centred with 13.8 pushes, on 6/6 with 10.8 (was 3/6 either way before the quantum
+/// push learnt its aim: the late breakaway of a 40 % stickier part turns every quantum push by
+/// ~0.08 rad, which at a 33 um quantum misses the centre by 2-3 um).
 #[test]
-#[ignore]
 fn heavy_part_friction_40_percent_high() {
     gate("thesis-part-4", 1.4, 6);
 }

@@ -100,6 +100,10 @@ pub struct Cycle {
     min_move: Option<f64>,
     /// The heavy part's stick-slip quantum as learnt, m, and how many were seen.
     quantum: Option<(f64, usize)>,
+    /// Sum and count of the judged quantum pushes' angular errors, rad: the breakaway comes
+    /// later or sooner than the nominal friction predicts, so the table turns by a steady
+    /// extra angle before the part moves; the next quantum push is aimed that much back.
+    quantum_aim: (f64, usize),
     last_model_without_push: Option<Estimate>,
     /// A finished push waiting for its judgement to give a friction estimate.
     pending_friction: Option<(usize, PushObservation)>,
@@ -181,6 +185,7 @@ impl Cycle {
             awaiting_judgement: None,
             min_move: cfg.min_move,
             quantum: cfg.quantum.map(|q| (q.initial, 0)),
+            quantum_aim: (0.0, 0),
             last_model_without_push: None,
             pending_friction: None,
             friction_sum: (0.0, 0),
@@ -636,6 +641,10 @@ impl Cycle {
                 // running mean, the first sighting replacing the guess.
                 if moved > 0.5 * q && moved < 1.6 * q {
                     self.quantum = Some(if n == 0 { (moved, 1) } else { ((q * n as f64 + moved) / (n + 1) as f64, n + 1) });
+                    // Judged against the direction it was aimed at, so this is the steady
+                    // turn alone, whatever correction that aim already carried.
+                    self.quantum_aim.0 += angular_error;
+                    self.quantum_aim.1 += 1;
                 }
             }
             if let (false, Some(m)) = (quantum, self.min_move) {
@@ -724,7 +733,9 @@ impl Cycle {
         // offset is a quantum already.
         let quantum_beta = match (self.cfg.quantum, self.quantum) {
             (Some(_), Some((q, _))) if e.offset < 2.0 * q - self.cfg.tolerance => {
-                Some(if (e.offset - q).abs() < 0.8 * self.cfg.tolerance { 0.0 } else { (e.offset / (2.0 * q)).clamp(-1.0, 1.0).acos() })
+                let beta = if (e.offset - q).abs() < 0.8 * self.cfg.tolerance { 0.0 } else { (e.offset / (2.0 * q)).clamp(-1.0, 1.0).acos() };
+                let (sum, n) = self.quantum_aim;
+                Some(if n > 0 { beta - sum / n as f64 } else { beta })
             }
             _ => None,
         };
