@@ -7,7 +7,6 @@ use ringcenter_sim::ballscrew::tune::PAPER_STEPS;
 use ringcenter_sim::ballscrew::{run_step, BallScrewParams, Controller};
 
 #[test]
-#[ignore = "fails on this twin: all six settle in 0.14-0.42 s, but -0.2 mm overshoots by 3.2 um; measured figures in docs/pointing.md"]
 fn unchanged_ppr_meets_its_bands_with_a_20_kgw_load() {
     // Bands as for Fig 14 (the paper: the loaded table "performs the same").
     let p = BallScrewParams::paper(20.0).unwrap();
