@@ -10,7 +10,7 @@ use ringcenter_core::control::{PidGains, PprParams};
 use ringcenter_report::html::Page;
 use ringcenter_report::plot::Plot;
 use ringcenter_sim::ballscrew::pointing::check_step;
-use ringcenter_sim::ballscrew::tune::{OVERSHOOT_WEIGHT_S_PER_PCT, PAPER_STEPS, UNSETTLED_PENALTY_S};
+use ringcenter_sim::ballscrew::tune::{OVERSHOOT_LIMIT_PCT, OVERSHOOT_WEIGHT_S_PER_PCT, PAPER_STEPS, UNSETTLED_PENALTY_S};
 use ringcenter_sim::ballscrew::{run_step, tune_pid, BallScrewParams, Controller, StepMetrics, StepRun};
 use serde_json::json;
 
@@ -248,7 +248,7 @@ fn write_report(
 fn tune(a: &PointingArgs, params: &BallScrewParams, steps: &[f64]) -> Outcome {
     let result = tune_pid(params, steps, a.duration_s, a.seed).map_err(|e| bad_input(e.to_string()))?;
     let objective = format!(
-        "mean over the steps of settling time (s, within 1 um to the end) + {OVERSHOOT_WEIGHT_S_PER_PCT} s per % overshoot; a step that never settles costs the run length + {UNSETTLED_PENALTY_S} s"
+        "a candidate overshooting any step by more than {OVERSHOOT_LIMIT_PCT} % is disqualified (travel past the target is a fault in pointing); the rest by the mean over the steps of settling time (s, within 1 um to the end) + {OVERSHOOT_WEIGHT_S_PER_PCT} s per % overshoot; a step that never settles costs the run length + {UNSETTLED_PENALTY_S} s"
     );
     let paper_rank = result
         .candidates
@@ -259,6 +259,7 @@ fn tune(a: &PointingArgs, params: &BallScrewParams, steps: &[f64]) -> Outcome {
         json!({
             "kp": c.kp_v_per_mm, "ki": c.ki_v_per_mm_s, "kd": c.kd_v_s_per_mm,
             "objective": c.objective,
+            "qualifies": c.qualifies(),
             "worst_settling_time_s": c.worst_settling(),
             "worst_overshoot_pct": c.worst_overshoot_pct(),
             "steps": c.steps.iter().map(metrics_json).collect::<Vec<_>>(),
@@ -278,12 +279,13 @@ fn tune(a: &PointingArgs, params: &BallScrewParams, steps: &[f64]) -> Outcome {
                     format!("{:.3}", c.objective),
                     fmt_opt(c.worst_settling(), 1.0, 3),
                     format!("{:.1}", c.worst_overshoot_pct()),
+                    if c.qualifies() { "yes".into() } else { "no (overshoot)".into() },
                 ]
             })
             .collect();
         let page = Page::new("PID search: 80 candidates")
             .text(&format!("Objective: {objective}."))
-            .table(&["rank", "K_p V/mm", "K_i V/(mm s)", "K_d V s/mm", "objective s", "worst settling s", "worst overshoot %"], rows);
+            .table(&["rank", "K_p V/mm", "K_i V/(mm s)", "K_d V s/mm", "objective s", "worst settling s", "worst overshoot %", "qualifies"], rows);
         std::fs::write(path, page.render()).map_err(|e| bad_input(format!("--report {path}: {e}")))?;
     }
     if a.json {
@@ -291,25 +293,35 @@ fn tune(a: &PointingArgs, params: &BallScrewParams, steps: &[f64]) -> Outcome {
             "objective": objective,
             "best": cand_json(result.best()),
             "paper_candidate_rank": paper_rank + 1,
+            "paper_candidate": cand_json(&result.candidates[paper_rank]),
             "candidates": result.candidates.iter().map(cand_json).collect::<Vec<_>>(),
         });
         println!("{v}");
     } else {
         println!("PID search on {} (load {} kg, seed {}): {objective}", params.name, params.load_kg, a.seed);
-        println!("{:>4} {:>5} {:>5} {:>6} {:>10} {:>10} {:>11}", "rank", "kp", "ki", "kd", "objective", "worst_set", "worst_os%");
+        println!("{:>4} {:>5} {:>5} {:>6} {:>10} {:>10} {:>11} {:>10}", "rank", "kp", "ki", "kd", "objective", "worst_set", "worst_os%", "qualifies");
         for (i, c) in result.candidates.iter().enumerate().take(10) {
             println!(
-                "{:>4} {:>5} {:>5} {:>6} {:>10.3} {:>10} {:>11.1}",
+                "{:>4} {:>5} {:>5} {:>6} {:>10.3} {:>10} {:>11.1} {:>10}",
                 i + 1,
                 c.kp_v_per_mm,
                 c.ki_v_per_mm_s,
                 c.kd_v_s_per_mm,
                 c.objective,
                 fmt_opt(c.worst_settling(), 1.0, 3),
-                c.worst_overshoot_pct()
+                c.worst_overshoot_pct(),
+                if c.qualifies() { "yes" } else { "no" }
             );
         }
-        println!("the paper's K_p 1, K_i 10, K_d 0.003 ranks {} of 80", paper_rank + 1);
+        let paper = &result.candidates[paper_rank];
+        println!(
+            "the paper's K_p 1, K_i 10, K_d 0.003 ranks {} of 80 (objective {:.3}, worst settling {}, worst overshoot {:.1} %{})",
+            paper_rank + 1,
+            paper.objective,
+            fmt_opt(paper.worst_settling(), 1.0, 3),
+            paper.worst_overshoot_pct(),
+            if paper.qualifies() { "" } else { ", disqualified" }
+        );
     }
     Ok(0)
 }

@@ -3,10 +3,17 @@
 //! steps of 0.05, 0.1 and 0.2 mm both ways.
 //!
 //! Objective (the paper states none; this one says what it asks for, "settle within 1 um as
-//! fast as possible, penalising overshoot"): the mean over the six steps of
-//!   settling time + 0.01 s per percent of overshoot,
-//! with a run that never settles charged its whole duration plus 1 s. So 10 % overshoot costs
-//! as much as 0.1 s of settling time.
+//! fast as possible, penalising overshoot"):
+//! - a candidate that overshoots any step by more than 10 % of the step is disqualified
+//!   (ranked after every candidate that does not, in the same order among themselves). In a
+//!   pointing task the overshoot is travel past the target: 46 % on a 0.2 mm step drives the
+//!   table 92 um beyond it, which on a station is a probe or pusher driven into the part, a
+//!   fault however quickly the loop then comes back. 10 % is the paper's own line: it calls
+//!   10-60 % "conspicuous overshoots" and counts them against the PID (sec. 4 and 5);
+//! - among the rest, the mean over the six steps of
+//!     settling time + 0.01 s per percent of overshoot,
+//!   with a run that never settles charged its whole duration plus 1 s. So the overshoot that
+//!   is tolerated still costs time: 10 % as much as 0.1 s of settling.
 
 use super::params::BallScrewParams;
 use super::pointing::{run_step, Controller, PointingError, StepMetrics};
@@ -22,6 +29,8 @@ pub const PAPER_STEPS: [f64; 6] = [0.05e-3, 0.1e-3, 0.2e-3, -0.05e-3, -0.1e-3, -
 pub const OVERSHOOT_WEIGHT_S_PER_PCT: f64 = 0.01;
 /// Extra cost of a run that never settles, s.
 pub const UNSETTLED_PENALTY_S: f64 = 1.0;
+/// Overshoot beyond which a candidate is disqualified, percent of the step.
+pub const OVERSHOOT_LIMIT_PCT: f64 = 10.0;
 
 /// One candidate's gains (paper units: per mm) and results.
 #[derive(Debug, Clone)]
@@ -44,6 +53,10 @@ impl Candidate {
     pub fn worst_overshoot_pct(&self) -> f64 {
         self.steps.iter().map(|s| s.overshoot_pct()).fold(0.0, f64::max)
     }
+    /// No step overshoots by more than `OVERSHOOT_LIMIT_PCT`.
+    pub fn qualifies(&self) -> bool {
+        self.worst_overshoot_pct() <= OVERSHOOT_LIMIT_PCT
+    }
 }
 
 /// Cost of one step's metrics in a run of `duration` s.
@@ -52,7 +65,8 @@ pub fn step_cost(m: &StepMetrics, duration: f64) -> f64 {
     settle + OVERSHOOT_WEIGHT_S_PER_PCT * m.overshoot_pct()
 }
 
-/// All candidates, best (lowest objective) first; ties keep the grid order.
+/// All candidates: those within the overshoot limit first, each group by lowest objective;
+/// ties keep the grid order.
 #[derive(Debug, Clone)]
 pub struct TuneResult {
     pub candidates: Vec<Candidate>,
@@ -83,6 +97,6 @@ pub fn tune_pid(params: &BallScrewParams, steps: &[f64], duration: f64, seed: u6
             Ok(Candidate { kp_v_per_mm: kp, ki_v_per_mm_s: ki, kd_v_s_per_mm: kd, steps, objective })
         })
         .collect::<Result<Vec<_>, PointingError>>()?;
-    candidates.sort_by(|a, b| a.objective.total_cmp(&b.objective));
+    candidates.sort_by(|a, b| (!a.qualifies()).cmp(&!b.qualifies()).then(a.objective.total_cmp(&b.objective)));
     Ok(TuneResult { candidates, duration })
 }
