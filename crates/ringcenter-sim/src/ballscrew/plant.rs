@@ -10,8 +10,10 @@
 //!   against the static level (core `ElastoPlastic::presliding_rate`), so the contact holds
 //!   up to T_s in full however fast or slowly it is loaded, and a held load does not creep;
 //! - breakaway when the transmitted torque sigma_0 |z| + sigma_1 |omega| reaches T_s;
-//! - sliding: Fig 1's law, T_f = sign(omega) [T_c + (T_s - T_c) exp(-(omega / omega_s)^2)]
-//!   (viscous D apart), the Stribeck velocity at the paper's V_s;
+//! - sliding: Fig 1's levels with a Stribeck fall between them,
+//!   T_f = sign(omega) [T_c + (T_s - T_c) exp(-(omega / omega_s)^2)] (viscous D apart), the
+//!   Stribeck velocity from the preset (1 mm/s, LuGre's canonical value;
+//!   the paper gives none, docs/pointing.md);
 //! - back to stuck when omega crosses zero with the motor torque within T_s; the contact
 //!   then carries exactly that torque (z = K_T i / sigma_0), as Fig 1's law has friction
 //!   balance the load at rest; otherwise the table slides on the other way.
