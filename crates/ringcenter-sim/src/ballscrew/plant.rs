@@ -17,6 +17,7 @@
 //! - back to stuck when omega crosses zero with the motor torque within T_s; the contact
 //!   then carries exactly that torque (z = K_T i / sigma_0), as Fig 1's law has friction
 //!   balance the load at rest; otherwise the table slides on the other way.
+//!
 //! Switches are tested at the end of every RK4 step (50 us): a stop is placed at most one
 //! step late, with |omega| then below J^-1 T_s dt (table speed under 11 um/s, position
 //! error under 0.3 nm), and breakaway overshoots T_s by at most one step's torque increment.

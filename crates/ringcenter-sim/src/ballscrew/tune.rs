@@ -10,10 +10,9 @@
 //!   table 92 um beyond it, which on a station is a probe or pusher driven into the part, a
 //!   fault however quickly the loop then comes back. 10 % is the paper's own line: it calls
 //!   10-60 % "conspicuous overshoots" and counts them against the PID (sec. 4 and 5);
-//! - among the rest, the mean over the six steps of
-//!     settling time + 0.01 s per percent of overshoot,
-//!   with a run that never settles charged its whole duration plus 1 s. So the overshoot that
-//!   is tolerated still costs time: 10 % as much as 0.1 s of settling.
+//! - among the rest, the mean over the six steps of (settling time + 0.01 s per percent of
+//!   overshoot), with a run that never settles charged its whole duration plus 1 s. So the
+//!   overshoot that is tolerated still costs time: 10 % as much as 0.1 s of settling.
 
 use super::params::BallScrewParams;
 use super::pointing::{run_step, Controller, PointingError, StepMetrics};
