@@ -19,6 +19,7 @@ fn request(d: f64, r: f64, w: f64, v: f64) -> PushRequest {
         start_velocity: 0.0,
         shortening: 0.0,
         extra_lag: 0.0,
+        free_slide: 0.0,
     }
 }
 
@@ -80,7 +81,7 @@ proptest! {
         prop_assume!(d < r);
         let req = PushRequest {
             offset: d, direction: 0.3, radius: r, gap, theta_rate: rpm * RPM,
-            push_velocity: v_mm_min / 60e3, start_velocity: v0, shortening: short_frac * d, extra_lag: lag,
+            push_velocity: v_mm_min / 60e3, start_velocity: v0, shortening: short_frac * d, extra_lag: lag, free_slide: 0.0,
         };
         let p = plan_push(&req, &MoveParams::THESIS).unwrap();
         // Fixed point of eq. 5.17 and the distances of eq. 5.6.

@@ -89,6 +89,7 @@ impl Planner {
                 start_velocity: input.start_velocity,
                 shortening,
                 extra_lag: shaping_lag,
+                free_slide: compensation.map_or(0.0, |c| c.shortening),
             },
             &self.moves,
         )?;

@@ -79,6 +79,10 @@ pub struct PushRequest {
     /// Extra time between the move's end and the part's arrival on the line, s: the lag of a
     /// shaped velocity profile (the bandstop's DC group delay), absorbed in the lead angle.
     pub extra_lag: f64,
+    /// How far the part is expected to slide on by itself once the pusher stops, m (the
+    /// compensation's shortening; 0 without it): that motion, too, happens while the table
+    /// turns, so the aim moves toward it.
+    pub free_slide: f64,
 }
 
 /// A planned push: what the cycle commands and logs.
@@ -168,13 +172,23 @@ pub fn plan_push(req: &PushRequest, mv: &MoveParams) -> Result<PushPlan, Plannin
     };
 
     // The part is in contact over the last d - shortening of the pusher's travel (when the
-    // centre is on the line at the end): aim `aim_fraction` of that time back from the end,
-    // but never before the controlled move starts.
+    // centre is on the line at the end) and then slides on by `free_slide`, decelerating
+    // uniformly from v (its displacement's centre of time 2 s / 3v after the pusher stops).
+    // The part's net move points where the table was at the displacement-weighted mean time
+    // of the whole motion: aim `aim_fraction` of the contact time back from the end for the
+    // contact part, forward by the free slide's share, never before the move starts.
     let contact_travel = (d - shortening).max(0.0);
+    let free_slide = non_negative("free_slide", req.free_slide)?;
+    let back = if contact_travel + free_slide > 0.0 {
+        let contact = contact_travel * mv.aim_fraction * contact_travel / v;
+        let slide = free_slide * 2.0 * free_slide / (3.0 * v);
+        (contact - slide) / (contact_travel + free_slide)
+    } else {
+        0.0
+    };
     let g = |alpha: f64| {
         let (.., t_rough, t_pause, t_fine) = timing(alpha);
-        let back = (mv.aim_fraction * contact_travel / v).min(0.5 * t_fine);
-        w * (t_rough + t_pause + t_fine - back + lag)
+        w * (t_rough + t_pause + t_fine - back.min(0.5 * t_fine) + lag)
     };
     // Plain iteration: the map alpha -> w t7(alpha) has slope ~ w d sin(alpha) / v_rapid,
     // far below 1 for usual stations, so it converges in a few steps.
@@ -279,7 +293,7 @@ pub fn plan_push(req: &PushRequest, mv: &MoveParams) -> Result<PushPlan, Plannin
         pause_time: t_pause,
         fine_time: t_fine,
         total_time: total,
-        aim_time: total - (mv.aim_fraction * contact_travel / v).min(0.5 * t_fine) + lag,
+        aim_time: total - back.min(0.5 * t_fine) + lag,
         contact_time: contact,
         contact_velocity,
         iterations,
