@@ -72,9 +72,12 @@ fn spindle_above_the_centrifugal_limit_slips_and_is_never_centred() {
     cfg.spindle_override = Some(30.0);
     let mut station = common::station();
     station.spindle.max_speed_rpm = 300.0;
+    // Above its centrifugal limit the cycle spins up at 5 % of the station's acceleration (it
+    // has no friction budget left): lift that too, or 60 s pass before the table gets there.
+    station.spindle.max_accel_rpm_per_s = 600.0;
     let spec = ringcenter_runner::RunSpec { station, part: part.clone(), true_part: None, config: cfg, seed: 9, offset: 3e-3, direction: 1.0, pacing: Default::default() };
     let o = ringcenter_runner::run_cycle(&spec).unwrap();
     assert!(!o.result.centered, "{:?}", o.result);
-    assert!(o.last.events.breakaways > 0, "the part really slipped");
+    assert!(o.last.events.breakaways > 0, "the part really slipped: {:?}", o.result);
     assert!(matches!(o.result.fault, Some(Fault::PartSlipped { .. })), "{:?}", o.result.fault);
 }

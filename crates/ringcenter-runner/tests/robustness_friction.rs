@@ -16,6 +16,9 @@ fn batch(part: &str, factor: f64, estimation: bool, n: u64) -> (usize, f64) {
     let truth = PartPreset { mu_static: p.mu_static * factor, mu_kinetic: p.mu_kinetic.map(|m| m * factor), ..p.clone() };
     let mut config = CycleConfig::new(&station, &p);
     config.friction_estimation = estimation;
+    // The question is how many pushes centring takes: both cycles push on to the timeout
+    // rather than stop at `part_runs_away` (kept for the last test below).
+    config.runaway_growth = f64::INFINITY;
     let (mut ok, mut pushes) = (0, 0);
     for k in 0..n {
         let seed = 5000 + k;

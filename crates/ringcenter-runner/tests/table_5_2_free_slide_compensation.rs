@@ -13,6 +13,9 @@ fn batch(part: &str, compensation: bool) -> PartStats {
     let p = load_part(part).unwrap();
     let mut c = CycleConfig::new(&station, &p);
     c.compensation = compensation;
+    // As in the thesis's experiment, the cycle pushes on however far the part overshoots
+    // (uncompensated, part 1 is thrown across the centre push after push).
+    c.runaway_growth = f64::INFINITY;
     let spec = BatchSpec { station, parts: vec![(p, c)], cycles: 12, seed: 52, offset_min: 1e-3, offset_max: 20e-3 };
     run_batch(&spec, &|| {}).unwrap().remove(0)
 }

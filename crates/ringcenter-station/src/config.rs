@@ -59,12 +59,13 @@ pub struct CycleConfig {
     pub mu_kinetic: f64,
     /// Largest offset a loaded part may have, m: sets the approach clearance.
     pub max_offset: f64,
-    /// A push that leaves the part this much further off centre than it found it faults the
-    /// cycle (`Fault::PartRunsAway`), m. Nominal cycles of the four thesis parts, also at
-    /// +-40 % friction where they centre, never grow the offset by more than 40 um in a push
-    /// (a fine push's overshoot); a light part whose kinetic friction is below the probe's
-    /// force at the pusher face grows it by 1.7-35 mm, and at that point it is no longer
-    /// the push that moves it. The limit sits far from both.
+    /// A push that leaves the part this much further off centre than it found it, or the
+    /// third push in a row to throw it this far past the centre, faults the cycle
+    /// (`Fault::PartRunsAway`), m. Over 40 seeded cycles of each thesis part, at nominal
+    /// friction and 40 % above it, no push grew the offset by more than 40 um and none threw
+    /// the part a millimetre across twice in a row; with friction 40 % low a light part whose
+    /// kinetic friction is below the probe's force at the pusher face lands 5-7 mm across on
+    /// every push, and an unestimated heavy part 2-7 mm across up to 11 times running.
     pub runaway_growth: f64,
     /// Plunger extension at the pusher face as the controller believes it, m (calibration;
     /// `--following-gap-error-um` mis-calibrates it for the adaptation experiment).
@@ -237,7 +238,14 @@ impl CycleConfig {
             max_offset: 25e-3,
             runaway_growth: 1e-3,
             face_extension: station.probe.face_extension_mm * 1e-3,
-            follow_set_point: stroke / 2.0,
+            // 20 mm out on the 25 mm stroke: 0.14 N of the gauge's 0.7 N. The gauging force
+            // presses the part into its presliding range (F / F_s x 3 um) along the probe
+            // line, which turns under the table; at mid-stroke's 0.35 N that deflection (0.9
+            // um on part 1) pushed the last micrometre-scale pushes sideways (light parts'
+            // angular error below 1 mm 16-29 deg, 5.3-6.2 pushes; at 20 mm 3-4 deg and
+            // 4.5-5.4 pushes, 50-cycle batches, seeds 1 and 2). 5 mm of headroom still
+            // follows a receding surface; at 22.5 mm the follower loses it more often.
+            follow_set_point: 0.8 * stroke,
             follow_kp: gains.follow_kp,
             follow_ki: gains.follow_ki,
             search_velocity: 20e-3,

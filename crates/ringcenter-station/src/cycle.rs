@@ -104,6 +104,8 @@ pub struct Cycle {
     /// later or sooner than the nominal friction predicts, so the table turns by a steady
     /// extra angle before the part moves; the next quantum push is aimed that much back.
     quantum_aim: (f64, usize),
+    /// Consecutive pushes that threw the part more than `runaway_growth` past the centre.
+    thrown_across: usize,
     last_model_without_push: Option<Estimate>,
     /// A finished push waiting for its judgement to give a friction estimate.
     pending_friction: Option<(usize, PushObservation)>,
@@ -186,6 +188,7 @@ impl Cycle {
             min_move: cfg.min_move,
             quantum: cfg.quantum.map(|q| (q.initial, 0)),
             quantum_aim: (0.0, 0),
+            thrown_across: 0,
             last_model_without_push: None,
             pending_friction: None,
             friction_sum: (0.0, 0),
@@ -620,15 +623,25 @@ impl Cycle {
             let dot = planned[0] * mv[0] + planned[1] * mv[1];
             let angular_error = cross.atan2(dot);
             self.log.push(t, Event::PushJudged { number, offset_after: e.offset, direction_after: e.direction, angular_error });
-            if e.offset > before.offset + self.cfg.runaway_growth {
+            // A part its friction cannot stop against the probe's force either runs further
+            // off than it was, or, pushed again and again, lands the same millimetres past
+            // the centre whatever the push asked.
+            let across = e.cx() * before.cx() + e.cy() * before.cy() < 0.0 && e.offset > self.cfg.runaway_growth;
+            self.thrown_across = if across { self.thrown_across + 1 } else { 0 };
+            if e.offset > before.offset + self.cfg.runaway_growth || self.thrown_across >= 3 {
                 let probe = self.cfg.reaction.bias_force;
+                let mg = self.cfg.part_mass * ringcenter_core::planning::G;
                 let detail = format!(
-                    "push {number} found the part {:.3} mm off centre and left it {:.3} mm off: \
-                     its friction does not stop it against the probe's {probe:.2} N at the pusher face \
-                     (a part can be centred only if mu_k m g exceeds that; nominal mu_k m g = {:.2} N)",
+                    "push {number} found the part {:.3} mm off centre and left it {:.3} mm off{}: it slides on far \
+                     beyond the plan; its friction may be far below the planner's mu_s {:.3}{}, or too low to stop it \
+                     against the probe's {probe:.2} N at the pusher face (that needs mu_k above {:.3}){}",
                     before.offset * 1e3,
                     e.offset * 1e3,
-                    self.cfg.mu_kinetic * self.cfg.part_mass * ringcenter_core::planning::G
+                    if self.thrown_across >= 3 { format!(", the {} push in a row to throw it across the centre", ordinal(self.thrown_across)) } else { String::new() },
+                    self.cfg.mu_static,
+                    if self.cfg.friction_estimation { "" } else { " (--friction-estimation learns it from the pushes)" },
+                    probe / mg,
+                    if self.cfg.compensation { "" } else { "; free-slide compensation is off" }
                 );
                 self.fail(t, Fault::PartRunsAway { detail }, station);
                 return;
@@ -1036,4 +1049,15 @@ fn shaped_move(filter: &ringcenter_core::filter::Sos, plan: &FullPlan, slide: f6
     }
     out.truncate(summary.samples);
     Some(Command::SlideStream { velocities: out })
+}
+
+/// "3rd", "4th", ... for fault messages.
+fn ordinal(n: usize) -> String {
+    let suffix = match (n % 10, n % 100) {
+        (1, r) if r != 11 => "st",
+        (2, r) if r != 12 => "nd",
+        (3, r) if r != 13 => "rd",
+        _ => "th",
+    };
+    format!("{n}{suffix}")
 }
