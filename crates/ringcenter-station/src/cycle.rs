@@ -590,9 +590,9 @@ impl Cycle {
             let fault = match self.last_valid {
                 None => Fault::NoPart { detail: "the probe keeps losing the surface: the part does not cover the spindle axis (R <= d)".into() },
                 // A part at rest with this offset swings the surface by 2 d, well inside the
-                // room the follower keeps either side of its set point: it can only have left
-                // the stroke by moving on the table by itself.
-                Some(e) if 2.0 * e.offset < (self.info.probe_stroke - self.cfg.follow_set_point).min(self.cfg.follow_set_point) => Fault::PartSlipped {
+                // half stroke the follower keeps either side: it can only have left the stroke
+                // by moving on the table by itself.
+                Some(e) if 2.0 * e.offset < 0.5 * self.info.probe_stroke => Fault::PartSlipped {
                     detail: format!("the surface left the probe's stroke with the last model at {:.3} mm offset and no push", e.offset * 1e3),
                 },
                 Some(_) => Fault::ProbeOverRange,
