@@ -103,8 +103,10 @@ pub struct CycleConfig {
     pub compensation: bool,
     /// Stiction-resonance shaping (thesis ch. 5): above `bandstop_min_mass` the controlled move
     /// is streamed through a 3rd-order Butterworth bandstop around the resonance the planner's
-    /// reaction model predicts (width ratio 4), starting at the part. Off by default: on the
-    /// twin it cuts part 4's overshoots but costs cycles (docs/cycle.md); `--bandstop` turns it on.
+    /// reaction model predicts (width ratio 4), starting at the part, the filter's lag in the
+    /// lead angle. Quantum pushes are played plain (one breakaway jump, nothing to smooth). On by
+    /// default (`--no-bandstop` turns it off): on part 4 it cuts overshoots and the median cycle
+    /// time (docs/cycle.md).
     pub bandstop: bool,
     pub bandstop_min_mass: f64,
     /// The planner's reaction model of the part (nominal values, not the truth).
@@ -249,7 +251,7 @@ impl CycleConfig {
             adaptation: true,
             adaptation_config: AdaptationConfig { max_abs: 200e-6, learn_below: 300e-6, max_step_fraction: 0.5, ..AdaptationConfig::THESIS },
             compensation: true,
-            bandstop: false,
+            bandstop: true,
             bandstop_min_mass: 15.0,
             compensation_config: CompensationConfig {
                 // Past first contact the pusher must compress the contact and the presliding

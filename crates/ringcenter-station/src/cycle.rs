@@ -89,6 +89,9 @@ pub struct Cycle {
     fresh: bool,
     follower: Follower,
     planner: Planner,
+    /// Pushes slower than this are played plain, m/s: the planner's model has the part keep
+    /// contact there, so there is no stiction resonance for the bandstop to take out.
+    shaping_min_velocity: f64,
     spindle: SpindleRule,
     spindle_speed: f64,
     adaptation: Adaptation,
@@ -100,6 +103,8 @@ pub struct Cycle {
     min_move: Option<f64>,
     /// The heavy part's stick-slip quantum as learnt, m, and how many were seen.
     quantum: Option<(f64, usize)>,
+    /// The quantum of pushes aimed straight at the centre, m, and how many were seen.
+    quantum_centre: Option<(f64, usize)>,
     last_model_without_push: Option<Estimate>,
     /// A finished push waiting for its judgement to give a friction estimate.
     pending_friction: Option<(usize, PushObservation)>,
@@ -129,6 +134,7 @@ impl Cycle {
         cfg.validity.check().map_err(|e| e.to_string())?;
         let vmax = info.slide_max_velocity;
         let follower = Follower::new(cfg.follow_kp, cfg.follow_ki, cfg.follow_set_point, vmax);
+        let shaping = if cfg.bandstop && cfg.part_mass >= cfg.bandstop_min_mass { resonance_bandstop(&cfg, &info)? } else { None };
         let planner = Planner {
             energy: EnergyBalance {
                 restitution: cfg.restitution,
@@ -145,7 +151,7 @@ impl Cycle {
             } else {
                 None
             },
-            shaping: if cfg.bandstop && cfg.part_mass >= cfg.bandstop_min_mass { resonance_bandstop(&cfg, &info)? } else { None },
+            shaping: shaping.as_ref().map(|(f, _)| f.clone()),
         };
         let spindle = SpindleRule {
             mu_static: cfg.mu_static,
@@ -172,6 +178,7 @@ impl Cycle {
             fresh: false,
             follower,
             planner,
+            shaping_min_velocity: shaping.map_or(0.0, |(_, v)| v),
             spindle,
             spindle_speed: 0.0,
             adaptation,
@@ -181,6 +188,7 @@ impl Cycle {
             awaiting_judgement: None,
             min_move: cfg.min_move,
             quantum: cfg.quantum.map(|q| (q.initial, 0)),
+            quantum_centre: None,
             last_model_without_push: None,
             pending_friction: None,
             friction_sum: (0.0, 0),
@@ -391,9 +399,11 @@ impl Cycle {
                         velocity: p.plan.push.push_velocity,
                         accel: p.plan.push.accel,
                     };
+                    // Shaped only if planned shaped (its lead holds the filter's lag); from the
+                    // slide's actual position, so the stream ends on the final target.
                     let cmd = match &self.planner.shaping {
-                        Some(filter) => shaped_move(filter, &p.plan, slide, &self.info).unwrap_or(trapezoid),
-                        None => trapezoid,
+                        Some(filter) if p.plan.shaping_lag > 0.0 => shaped_move(filter, &p.plan, slide, &self.info).unwrap_or(trapezoid),
+                        _ => trapezoid,
                     };
                     if self.command(t, station, cmd) {
                         self.enter(t, Phase::ControlledMove);
@@ -620,9 +630,18 @@ impl Cycle {
             let moved = mv[0].hypot(mv[1]);
             if let (true, Some((q, n))) = (quantum, self.quantum) {
                 // A quantum push that moved the part by something like a quantum measures it:
-                // running mean, the first sighting replacing the guess.
+                // running means, the first sighting replacing the guess. Pushes aimed at the
+                // centre and oblique ones are learnt apart: on the twin the centre-aimed ones
+                // move the part about 0.9 um further (part 4, 50 cycles: 34.4 against 33.5 um),
+                // and the oblique push must leave the part one centre-aimed quantum out.
                 if moved > 0.5 * q && moved < 1.6 * q {
-                    self.quantum = Some(if n == 0 { (moved, 1) } else { ((q * n as f64 + moved) / (n + 1) as f64, n + 1) });
+                    let mean = |(q, n): (f64, usize)| if n == 0 { (moved, 1) } else { ((q * n as f64 + moved) / (n + 1) as f64, n + 1) };
+                    if beta != 0.0 || n == 0 {
+                        self.quantum = Some(mean((q, n)));
+                    }
+                    if beta == 0.0 {
+                        self.quantum_centre = Some(mean(self.quantum_centre.unwrap_or((q, 0))));
+                    }
                 }
             }
             if let (false, Some(m)) = (quantum, self.min_move) {
@@ -675,7 +694,11 @@ impl Cycle {
             }
             return;
         }
-        let arc_needed = if self.window_corrected { self.cfg.corrected_min_arc } else { TAU };
+        // Inside the tolerance but not its guard band, the half-turn model's error (about 1 um
+        // on part 4: 2.3 um estimated, 1.0 um true) can pass a centred part for one outside:
+        // the full revolution, which may show it centred, decides before a push is planned
+        // (two quantum pushes on a heavy part cost far more than the rest of the turn).
+        let arc_needed = if self.window_corrected && e.offset > self.cfg.tolerance { self.cfg.corrected_min_arc } else { TAU };
         if e.offset < self.cfg.full_revolution_below && e.covered() + 1e-9 < arc_needed {
             return;
         }
@@ -709,9 +732,19 @@ impl Cycle {
         // Heavy parts below two quanta: one quantum push, aimed beta off the centre so the part
         // lands one quantum from it (d^2 + q^2 - 2 d q cos beta = q^2), or at it when the
         // offset is a quantum already.
+        // With the oblique quantum q_o and the centre-aimed one q_c learnt apart, the oblique push
+        // lands the part q_c out: d^2 + q_o^2 - 2 d q_o cos beta = q_c^2.
         let quantum_beta = match (self.cfg.quantum, self.quantum) {
-            (Some(_), Some((q, _))) if e.offset < 2.0 * q - self.cfg.tolerance => {
-                Some(if (e.offset - q).abs() < 0.8 * self.cfg.tolerance { 0.0 } else { (e.offset / (2.0 * q)).clamp(-1.0, 1.0).acos() })
+            (Some(_), Some((qo, _))) => {
+                let qc = self.quantum_centre.map_or(qo, |(q, _)| q);
+                let d = e.offset;
+                (d < qo + qc - self.cfg.tolerance).then(|| {
+                    if (d - qc).abs() < 0.8 * self.cfg.tolerance {
+                        0.0
+                    } else {
+                        ((d * d + qo * qo - qc * qc) / (2.0 * d * qo).max(1e-12)).clamp(-1.0, 1.0).acos()
+                    }
+                })
             }
             _ => None,
         };
@@ -754,10 +787,30 @@ impl Cycle {
     /// Plan from a model: once with the slide at rest, then again with the following
     /// velocity the slide will have at the planned start angle.
     fn plan(&self, e: &Estimate, detour: f64) -> Result<FullPlan, String> {
+        let plan = self.plan_shaped(e, detour, true)?;
+        let Some(filter) = &self.planner.shaping else { return Ok(plan) };
+        // Shape only pushes fast enough for the part to leave the pusher in the planner's model:
+        // the bandstop is there for that stiction resonance, and below it (the heavy part's
+        // fine pushes) the shaped move only adds its lag to the timing. Shaped, part 4's fine
+        // pushes went 0.72 deg off their aim (median, 50 cycles) against 0.44 deg plain.
+        // And the lead absorbs the filter's lag only if the shaped profile is what will be
+        // played: one the slide cannot follow (acceleration or speed over its limits, the
+        // fastest first pushes) is planned and played plain, so the lead and the move agree.
+        if plan.push.push_velocity < self.shaping_min_velocity || shaped_move(filter, &plan, plan.push.jump_in_target, &self.info).is_none() {
+            return self.plan_shaped(e, detour, false);
+        }
+        Ok(plan)
+    }
+
+    /// [`Cycle::plan`], through the bandstop if `shape` and the part has one.
+    fn plan_shaped(&self, e: &Estimate, detour: f64, shape: bool) -> Result<FullPlan, String> {
         // A model known to a few um lets a small push jump in much closer than the thesis's
         // fixed 500 um, which at a slow push velocity would cost most of a second.
         let band = self.latest.map_or(f64::INFINITY, |(_, d)| d.band);
         let mut planner = self.planner.clone();
+        if !shape {
+            planner.shaping = None;
+        }
         planner.moves.safety_gap =
             (0.25 * e.offset + 10.0 * band + 10e-6).clamp(self.cfg.safety_gap_min, self.cfg.moves.safety_gap);
         if planner.shaping.is_some() {
@@ -806,6 +859,12 @@ impl Cycle {
         let mut planner = self.planner.clone();
         planner.reaction = None;
         planner.compensation = CompensationConfig::OFF;
+        // A quantum push is played plain: its move is one breakaway jump, with no sustained
+        // sliding for the bandstop to smooth, and it lands where the jump's moment puts it,
+        // not where the shaped profile's delayed centroid (the lag the lead absorbs) would.
+        // Shaped, the centre-aimed quantum pushes of 50 part-4 cycles landed at a median 2.61
+        // um from the axis (36 % within 2 um) against 1.69 um (62 %) plain (docs/cycle.md).
+        planner.shaping = None;
         planner.moves.safety_gap = self.cfg.safety_gap_min;
         let direction = e.direction + beta;
         let offset = (e.offset * beta.cos()).max(0.0);
@@ -989,14 +1048,16 @@ impl Cycle {
 }
 
 /// The bandstop around the stiction resonance the planner's reaction model predicts for the
-/// part (ratio 4, at the stream rate), or None if it predicts none (the part keeps contact).
-fn resonance_bandstop(cfg: &CycleConfig, info: &StationInfo) -> Result<Option<ringcenter_core::filter::Sos>, String> {
+/// part (ratio 4, at the stream rate) and the slowest push velocity at which that model has
+/// the part lose contact (m/s), or None if it predicts no resonance (the part keeps contact).
+fn resonance_bandstop(cfg: &CycleConfig, info: &StationInfo) -> Result<Option<(ringcenter_core::filter::Sos, f64)>, String> {
     use ringcenter_core::planning::reaction::{ReactionTable, TableConfig};
     let table = ReactionTable::build(&cfg.reaction, &TableConfig::DEFAULT).map_err(|e| e.to_string())?;
     let Some(f) = table.resonance() else { return Ok(None) };
+    let Some(i) = table.contact_losses.iter().position(|&n| n > 0) else { return Ok(None) };
     let fs = 1.0 / info.stream_period;
     let (lo, hi) = ringcenter_core::filter::band_around(f, 4.0, fs).map_err(|e| e.to_string())?;
-    Ok(Some(ringcenter_core::filter::bandstop(3, lo, hi, fs).map_err(|e| e.to_string())?))
+    Ok(Some((ringcenter_core::filter::bandstop(3, lo, hi, fs).map_err(|e| e.to_string())?, table.velocity[i])))
 }
 
 /// The controlled move from `slide` to the plan's final target as a streamed velocity profile

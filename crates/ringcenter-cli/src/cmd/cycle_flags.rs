@@ -22,11 +22,12 @@ pub struct CycleFlags {
     /// Turn off the discrete adaptation of the push (thesis eq. 6.16-6.18).
     #[arg(long)]
     pub no_adaptation: bool,
-    /// Shape heavy parts' (15 kg and up) controlled moves through a bandstop around the
-    /// predicted stiction resonance, starting at the part (thesis ch. 5). Off by default: on
-    /// the twin it halves part 4's overshoots but costs some cycles their tolerance in 60 s.
+    /// Turn off stiction-resonance shaping. By default heavy parts' (15 kg and up) controlled
+    /// moves are streamed through a 3rd-order Butterworth bandstop around the stiction
+    /// resonance the planner predicts, starting at the part, the filter's lag added to the lead
+    /// angle (thesis ch. 5); the endgame's one-quantum pushes are always played plain.
     #[arg(long)]
-    pub bandstop: bool,
+    pub no_bandstop: bool,
     /// Turn off free-sliding compensation (thesis ch. 5).
     #[arg(long)]
     pub no_free_slide_compensation: bool,
@@ -69,7 +70,7 @@ impl CycleFlags {
         }
         c.adaptation = !self.no_adaptation;
         c.compensation = !self.no_free_slide_compensation;
-        c.bandstop = self.bandstop;
+        c.bandstop = !self.no_bandstop;
         c.friction_estimation = self.friction_estimation;
         c.friction_from_force = self.friction_from_force;
         if let Some(v) = self.fixed_velocity_mm_per_min {
