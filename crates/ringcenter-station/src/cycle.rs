@@ -103,8 +103,6 @@ pub struct Cycle {
     min_move: Option<f64>,
     /// The heavy part's stick-slip quantum as learnt, m, and how many were seen.
     quantum: Option<(f64, usize)>,
-    /// The quantum of pushes aimed straight at the centre, m, and how many were seen.
-    quantum_centre: Option<(f64, usize)>,
     last_model_without_push: Option<Estimate>,
     /// A finished push waiting for its judgement to give a friction estimate.
     pending_friction: Option<(usize, PushObservation)>,
@@ -188,7 +186,6 @@ impl Cycle {
             awaiting_judgement: None,
             min_move: cfg.min_move,
             quantum: cfg.quantum.map(|q| (q.initial, 0)),
-            quantum_centre: None,
             last_model_without_push: None,
             pending_friction: None,
             friction_sum: (0.0, 0),
@@ -630,18 +627,9 @@ impl Cycle {
             let moved = mv[0].hypot(mv[1]);
             if let (true, Some((q, n))) = (quantum, self.quantum) {
                 // A quantum push that moved the part by something like a quantum measures it:
-                // running means, the first sighting replacing the guess. Pushes aimed at the
-                // centre and oblique ones are learnt apart: on the twin the centre-aimed ones
-                // move the part about 0.9 um further (part 4, 50 cycles: 34.4 against 33.5 um),
-                // and the oblique push must leave the part one centre-aimed quantum out.
+                // running mean, the first sighting replacing the guess.
                 if moved > 0.5 * q && moved < 1.6 * q {
-                    let mean = |(q, n): (f64, usize)| if n == 0 { (moved, 1) } else { ((q * n as f64 + moved) / (n + 1) as f64, n + 1) };
-                    if beta != 0.0 || n == 0 {
-                        self.quantum = Some(mean((q, n)));
-                    }
-                    if beta == 0.0 {
-                        self.quantum_centre = Some(mean(self.quantum_centre.unwrap_or((q, 0))));
-                    }
+                    self.quantum = Some(if n == 0 { (moved, 1) } else { ((q * n as f64 + moved) / (n + 1) as f64, n + 1) });
                 }
             }
             if let (false, Some(m)) = (quantum, self.min_move) {
@@ -694,11 +682,7 @@ impl Cycle {
             }
             return;
         }
-        // Inside the tolerance but not its guard band, the half-turn model's error (about 1 um
-        // on part 4: 2.3 um estimated, 1.0 um true) can pass a centred part for one outside:
-        // the full revolution, which may show it centred, decides before a push is planned
-        // (two quantum pushes on a heavy part cost far more than the rest of the turn).
-        let arc_needed = if self.window_corrected && e.offset > self.cfg.tolerance { self.cfg.corrected_min_arc } else { TAU };
+        let arc_needed = if self.window_corrected { self.cfg.corrected_min_arc } else { TAU };
         if e.offset < self.cfg.full_revolution_below && e.covered() + 1e-9 < arc_needed {
             return;
         }
@@ -732,19 +716,9 @@ impl Cycle {
         // Heavy parts below two quanta: one quantum push, aimed beta off the centre so the part
         // lands one quantum from it (d^2 + q^2 - 2 d q cos beta = q^2), or at it when the
         // offset is a quantum already.
-        // With the oblique quantum q_o and the centre-aimed one q_c learnt apart, the oblique push
-        // lands the part q_c out: d^2 + q_o^2 - 2 d q_o cos beta = q_c^2.
         let quantum_beta = match (self.cfg.quantum, self.quantum) {
-            (Some(_), Some((qo, _))) => {
-                let qc = self.quantum_centre.map_or(qo, |(q, _)| q);
-                let d = e.offset;
-                (d < qo + qc - self.cfg.tolerance).then(|| {
-                    if (d - qc).abs() < 0.8 * self.cfg.tolerance {
-                        0.0
-                    } else {
-                        ((d * d + qo * qo - qc * qc) / (2.0 * d * qo).max(1e-12)).clamp(-1.0, 1.0).acos()
-                    }
-                })
+            (Some(_), Some((q, _))) if e.offset < 2.0 * q - self.cfg.tolerance => {
+                Some(if (e.offset - q).abs() < 0.8 * self.cfg.tolerance { 0.0 } else { (e.offset / (2.0 * q)).clamp(-1.0, 1.0).acos() })
             }
             _ => None,
         };
