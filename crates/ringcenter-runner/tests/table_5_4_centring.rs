@@ -27,10 +27,13 @@ fn light_parts_every_cycle_centred_within_the_thesis_time() {
 
 /// The same gate on the 18.9 kg part 4. Its final estimate is off the truth by up to ~0.7 um
 /// (rough surface, 6 um form), so the centred decision keeps a 0.5 um guard band (ISO 14253-1:
-/// `CycleConfig::measurement_uncertainty`); without it 2 of these 8 cycles ended just outside.
+/// `CycleConfig::measurement_uncertainty`); without it 2 of its first 8 cycles ended just
+/// outside. 16 cycles, not 8: part 4's cycle times have a long tail (the quantum endgame), and
+/// the median of 8 swings by several seconds (seed 11 with shaping: 33.5 s over 8 cycles, 21.2 s
+/// over 16, 25.1 s over 50; without shaping 26.7, 25.5, 26.7 s).
 #[test]
 fn heavy_part_every_cycle_centred() {
-    let s = batch("thesis-part-4", 8, 11);
+    let s = batch("thesis-part-4", 16, 11);
     assert_eq!(s.centered, s.cycles, "faults {:?}", s.faults);
     assert!(s.cycle_time_s.median <= 26.8, "median {:.1} s", s.cycle_time_s.median);
     assert!(s.final_offset_true_um.max <= 2.5, "true final up to {:.2} um", s.final_offset_true_um.max);
