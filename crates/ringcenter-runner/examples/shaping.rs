@@ -1,7 +1,12 @@
-//! Part 4's cycles with and without stiction-resonance shaping, cycle by cycle, to find the
-//! ones that stall (issue 5 item 3): `shaping PART_INDEX BATCH_SEED CYCLES [on|off]` lists every
-//! cycle (PART_INDEX 3 with the 4-part batch's seeds is part 4's row of that batch);
-//! `shaping PART_INDEX BATCH_SEED kN [on|off]` prints cycle N push by push with the truth.
+//! Part 4's cycles with and without stiction-resonance shaping (issue 5 item 3, thesis ch. 5),
+//! to find the ones that stall and where the time goes (docs/cycle.md):
+//! - `shaping PART_INDEX BATCH_SEED CYCLES [on|off]` lists every cycle (PART_INDEX 0: the batch
+//!   of part 4 alone; 3: part 4's row of the 4-part batch with the same seed);
+//! - `... kN [on|off]` prints cycle N push by push with the truth (MODELS=1 adds every model,
+//!   PHASES=1 the phases);
+//! - `PSTATS=1 ...` the seconds per cycle in each phase, coarse and fine regime;
+//! - `QSTATS=1 ...` how the quantum and fine pushes land;
+//! - `shaping table` the planner's reaction table for part 4 (contact losses, resonance).
 use rayon::prelude::*;
 use ringcenter_presets::*;
 use ringcenter_runner::batch::cycle_seed;
@@ -32,7 +37,7 @@ fn main() {
     }
     let pi: usize = a[1].parse().unwrap();
     let bs: u64 = a[2].parse().unwrap();
-    let on = a.get(4).map_or(true, |s| s == "on");
+    let on = a.get(4).is_none_or(|s| s == "on");
     if let Some(k) = a[3].strip_prefix('k') {
         detail(&spec(pi, bs, k.parse().unwrap(), on));
         return;

@@ -104,9 +104,10 @@ pub struct CycleConfig {
     /// Stiction-resonance shaping (thesis ch. 5): above `bandstop_min_mass` the controlled move
     /// is streamed through a 3rd-order Butterworth bandstop around the resonance the planner's
     /// reaction model predicts (width ratio 4), starting at the part, the filter's lag in the
-    /// lead angle. Quantum pushes are played plain (one breakaway jump, nothing to smooth). On by
-    /// default (`--no-bandstop` turns it off): on part 4 it cuts overshoots and the median cycle
-    /// time (docs/cycle.md).
+    /// lead angle. Played plain: quantum pushes (one breakaway jump, nothing to smooth), pushes
+    /// slower than the model's contact loss (no resonance to take out) and profiles the slide
+    /// cannot follow. On by default (`--no-bandstop` turns it off): on part 4 it cuts overshoots
+    /// and the median cycle time (docs/cycle.md).
     pub bandstop: bool,
     pub bandstop_min_mass: f64,
     /// The planner's reaction model of the part (nominal values, not the truth).

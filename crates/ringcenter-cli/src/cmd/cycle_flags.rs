@@ -25,7 +25,8 @@ pub struct CycleFlags {
     /// Turn off stiction-resonance shaping. By default heavy parts' (15 kg and up) controlled
     /// moves are streamed through a 3rd-order Butterworth bandstop around the stiction
     /// resonance the planner predicts, starting at the part, the filter's lag added to the lead
-    /// angle (thesis ch. 5); the endgame's one-quantum pushes are always played plain.
+    /// angle (thesis ch. 5); one-quantum pushes and pushes too slow for the part to leave the
+    /// pusher are always played plain.
     #[arg(long)]
     pub no_bandstop: bool,
     /// Turn off free-sliding compensation (thesis ch. 5).
