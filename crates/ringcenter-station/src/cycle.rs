@@ -89,6 +89,9 @@ pub struct Cycle {
     fresh: bool,
     follower: Follower,
     planner: Planner,
+    /// Pushes slower than this are played plain, m/s: the planner's model has the part keep
+    /// contact there, so there is no stiction resonance for the bandstop to take out.
+    shaping_min_velocity: f64,
     spindle: SpindleRule,
     spindle_speed: f64,
     adaptation: Adaptation,
@@ -135,6 +138,7 @@ impl Cycle {
         cfg.validity.check().map_err(|e| e.to_string())?;
         let vmax = info.slide_max_velocity;
         let follower = Follower::new(cfg.follow_kp, cfg.follow_ki, cfg.follow_set_point, vmax);
+        let shaping = if cfg.bandstop && cfg.part_mass >= cfg.bandstop_min_mass { resonance_bandstop(&cfg, &info)? } else { None };
         let planner = Planner {
             energy: EnergyBalance {
                 restitution: cfg.restitution,
@@ -151,7 +155,7 @@ impl Cycle {
             } else {
                 None
             },
-            shaping: if cfg.bandstop && cfg.part_mass >= cfg.bandstop_min_mass { resonance_bandstop(&cfg, &info)? } else { None },
+            shaping: shaping.as_ref().map(|(f, _)| f.clone()),
         };
         let spindle = SpindleRule {
             mu_static: cfg.mu_static,
@@ -178,6 +182,7 @@ impl Cycle {
             fresh: false,
             follower,
             planner,
+            shaping_min_velocity: shaping.map_or(0.0, |(_, v)| v),
             spindle,
             spindle_speed: 0.0,
             adaptation,
@@ -399,9 +404,11 @@ impl Cycle {
                         velocity: p.plan.push.push_velocity,
                         accel: p.plan.push.accel,
                     };
+                    // Shaped only if planned shaped (its lead holds the filter's lag); from the
+                    // slide's actual position, so the stream ends on the final target.
                     let cmd = match &self.planner.shaping {
-                        Some(filter) => shaped_move(filter, &p.plan, slide, &self.info).unwrap_or(trapezoid),
-                        None => trapezoid,
+                        Some(filter) if p.plan.shaping_lag > 0.0 => shaped_move(filter, &p.plan, slide, &self.info).unwrap_or(trapezoid),
+                        _ => trapezoid,
                     };
                     if self.command(t, station, cmd) {
                         self.enter(t, Phase::ControlledMove);
@@ -791,10 +798,30 @@ impl Cycle {
     /// Plan from a model: once with the slide at rest, then again with the following
     /// velocity the slide will have at the planned start angle.
     fn plan(&self, e: &Estimate, detour: f64) -> Result<FullPlan, String> {
+        let plan = self.plan_shaped(e, detour, true)?;
+        let Some(filter) = &self.planner.shaping else { return Ok(plan) };
+        // Shape only pushes fast enough for the part to leave the pusher in the planner's model:
+        // the bandstop is there for that stiction resonance, and below it (the heavy part's
+        // fine pushes) the shaped move only adds its lag to the timing. Shaped, part 4's fine
+        // pushes went 0.72 deg off their aim (median, 50 cycles) against 0.44 deg plain.
+        // And the lead absorbs the filter's lag only if the shaped profile is what will be
+        // played: one the slide cannot follow (acceleration or speed over its limits, the
+        // fastest first pushes) is planned and played plain, so the lead and the move agree.
+        if plan.push.push_velocity < self.shaping_min_velocity || shaped_move(filter, &plan, plan.push.jump_in_target, &self.info).is_none() {
+            return self.plan_shaped(e, detour, false);
+        }
+        Ok(plan)
+    }
+
+    /// [`Cycle::plan`], through the bandstop if `shape` and the part has one.
+    fn plan_shaped(&self, e: &Estimate, detour: f64, shape: bool) -> Result<FullPlan, String> {
         // A model known to a few um lets a small push jump in much closer than the thesis's
         // fixed 500 um, which at a slow push velocity would cost most of a second.
         let band = self.latest.map_or(f64::INFINITY, |(_, d)| d.band);
         let mut planner = self.planner.clone();
+        if !shape {
+            planner.shaping = None;
+        }
         planner.moves.safety_gap =
             (0.25 * e.offset + 10.0 * band + 10e-6).clamp(self.cfg.safety_gap_min, self.cfg.moves.safety_gap);
         if planner.shaping.is_some() {
@@ -843,6 +870,12 @@ impl Cycle {
         let mut planner = self.planner.clone();
         planner.reaction = None;
         planner.compensation = CompensationConfig::OFF;
+        // A quantum push is played plain: its move is one breakaway jump, with no sustained
+        // sliding for the bandstop to smooth, and it lands where the jump's moment puts it,
+        // not where the shaped profile's delayed centroid (the lag the lead absorbs) would.
+        // Shaped, the centre-aimed quantum pushes of 50 part-4 cycles landed at a median 2.61
+        // um from the axis (36 % within 2 um) against 1.69 um (62 %) plain (docs/cycle.md).
+        planner.shaping = None;
         planner.moves.safety_gap = self.cfg.safety_gap_min;
         let direction = e.direction + beta;
         let offset = (e.offset * beta.cos()).max(0.0);
@@ -1026,14 +1059,16 @@ impl Cycle {
 }
 
 /// The bandstop around the stiction resonance the planner's reaction model predicts for the
-/// part (ratio 4, at the stream rate), or None if it predicts none (the part keeps contact).
-fn resonance_bandstop(cfg: &CycleConfig, info: &StationInfo) -> Result<Option<ringcenter_core::filter::Sos>, String> {
+/// part (ratio 4, at the stream rate) and the slowest push velocity at which that model has
+/// the part lose contact (m/s), or None if it predicts no resonance (the part keeps contact).
+fn resonance_bandstop(cfg: &CycleConfig, info: &StationInfo) -> Result<Option<(ringcenter_core::filter::Sos, f64)>, String> {
     use ringcenter_core::planning::reaction::{ReactionTable, TableConfig};
     let table = ReactionTable::build(&cfg.reaction, &TableConfig::DEFAULT).map_err(|e| e.to_string())?;
     let Some(f) = table.resonance() else { return Ok(None) };
+    let Some(i) = table.contact_losses.iter().position(|&n| n > 0) else { return Ok(None) };
     let fs = 1.0 / info.stream_period;
     let (lo, hi) = ringcenter_core::filter::band_around(f, 4.0, fs).map_err(|e| e.to_string())?;
-    Ok(Some(ringcenter_core::filter::bandstop(3, lo, hi, fs).map_err(|e| e.to_string())?))
+    Ok(Some((ringcenter_core::filter::bandstop(3, lo, hi, fs).map_err(|e| e.to_string())?, table.velocity[i])))
 }
 
 /// The controlled move from `slide` to the plan's final target as a streamed velocity profile
