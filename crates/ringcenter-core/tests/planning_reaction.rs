@@ -10,7 +10,7 @@ fn spring_driven_block_closed_form() {
     // SEED-NOTES section 9: m = 1 kg, k = 2 N/m, spring end at 0.1 m/s, F_s = 1.5 N,
     // F_k = 1 N: stick 5 s, slip 2.611259 s, period 7.611259 s, force 0.5..1.5 N, peak
     // velocity 0.467423 m/s. From zero compression the first breakaway is at 1.5 / 0.2 = 7.5 s.
-    let p = ReactionParams { mass: 1.0, mu_static: 1.5 / G, mu_kinetic: 1.0 / G, viscous: 0.0, stiffness: 2.0, damping: 0.0, bias_force: 0.0 };
+    let p = ReactionParams { mass: 1.0, mu_static: 1.5 / G, mu_kinetic: 1.0 / G, viscous: 0.0, stiffness: 2.0, damping: 0.0, bias_force: 0.0, slide: None };
     let period = 7.611259;
     let h = Some(1e-3);
     let o = simulate(&p, &ConstantVelocity(0.1), 7.5 + 3.0 * period - 1e-3, h, None).unwrap();
@@ -174,4 +174,27 @@ fn rejects_bad_parameters() {
     assert!(simulate(&p, &ConstantVelocity(0.01), 0.1, None, None).is_err());
     let p = ReactionParams::thesis(1.0);
     assert!(simulate(&p, &ConstantVelocity(0.01), -1.0, None, None).is_err());
+}
+
+/// The pusher on the prototype's servo slide (4 kg carriage, triple pole at 50 Hz, 5 kHz
+/// servo: the station preset). Bands: the coupled part-contact-loop mode of the linear
+/// analysis is 27.4 Hz (docs/shaping.md, "The servo slide"), the thesis observed 27.8 Hz on the
+/// machine (ch. 5, Fig 5.34), the twin shows 27.2-27.5 Hz at 600 mm/min: within 1 Hz of 27.5.
+/// The compliant pusher takes the impact: the peak force at 600 mm/min falls below the rigid
+/// pusher's by more than 10% (measured 52.8 against 61.6 N; the twin's stick-slip twin 52.8 N).
+#[test]
+fn servo_slide_brings_the_force_frequency_to_the_coupled_mode() {
+    use ringcenter_core::planning::servo_slide::ServoSlide;
+    let rigid = ReactionParams { bias_force: 0.686, ..ReactionParams::thesis(18.9) };
+    let servo = ReactionParams { slide: Some(ServoSlide::triple_pole(4.0, 50.0, 5000.0).unwrap()), ..rigid };
+    let v = mm_per_min(600.0);
+    let r = simulate(&rigid, &ConstantVelocity(v), 0.3, None, None).unwrap();
+    let s = simulate(&servo, &ConstantVelocity(v), 0.3, None, None).unwrap();
+    let f = s.force_frequency.unwrap();
+    assert!((f - 27.5).abs() <= 1.0, "servo force frequency {f} Hz");
+    assert!(s.peak_force < 0.9 * r.peak_force, "servo {} N rigid {} N", s.peak_force, r.peak_force);
+    // Converged: an 8x finer step (still dividing the servo period) changes little.
+    let fine = simulate(&servo, &ConstantVelocity(v), 0.3, Some(servo.default_step() / 8.0), None).unwrap();
+    assert!((fine.peak_force - s.peak_force).abs() < 2e-3 * s.peak_force, "{} {}", fine.peak_force, s.peak_force);
+    assert!((fine.free_slide - s.free_slide).abs() < 5e-3 * s.free_slide, "{} {}", fine.free_slide, s.free_slide);
 }

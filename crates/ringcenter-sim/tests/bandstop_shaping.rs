@@ -106,6 +106,7 @@ fn bandstop_planner_band_steadies_the_heavy_push() {
         stiffness: s.pusher.stiffness_n_per_mm * 1e3,
         damping: s.pusher.damping_n_s_per_mm * 1e3,
         bias_force: s.probe.max_force_n * (1.0 - s.probe.face_extension_mm / s.probe.stroke_mm),
+        slide: None,
     };
     let f = ReactionTable::build(&nominal, &TableConfig::DEFAULT).unwrap().resonance().unwrap();
     assert!((30.0..=37.0).contains(&f), "planner's resonance {f} Hz");

@@ -16,6 +16,7 @@
 
 use ringcenter_core::planning::friction_estimate::{FrictionEstimate, FrictionEstimator};
 use ringcenter_core::planning::reaction::{mm_per_min, ReactionParams, TableConfig};
+use ringcenter_core::planning::servo_slide::ServoSlide;
 use ringcenter_presets::{load_part, load_station, PartPreset};
 use ringcenter_sim::push::{run_push, PushOutcome, PushSpec};
 use ringcenter_sim::{SimOptions, SimStation};
@@ -37,6 +38,7 @@ fn estimator() -> FrictionEstimator {
         stiffness: s.pusher.stiffness_n_per_mm * 1e3,
         damping: s.pusher.damping_n_s_per_mm * 1e3,
         bias_force: s.probe.max_force_n * (1.0 - s.probe.face_extension_mm / s.probe.stroke_mm),
+        slide: Some(ServoSlide::triple_pole(s.slide.moving_mass_kg, s.slide.stiffness_bandwidth_hz, s.slide.servo_rate_hz).unwrap()),
     };
     let mu: Vec<f64> = (0..12)
         .map(|i| NOMINAL_MU * (0.5 + 0.1 * i as f64))
@@ -99,7 +101,6 @@ fn friction_force_sensitivity_carries_over_to_the_twin() {
 /// A single force bias calibrated on a part of known friction (the thesis's eq. 6.1, +14.1 N)
 /// does not fix it, as the model error grows with v (docs/shaping.md).
 #[test]
-#[ignore = "planner model lacks the servo slide: combined estimate off by 33-52% (docs/shaping.md)"]
 fn friction_estimate_within_10_percent_at_3000_mm_per_min_and_above() {
     let est = estimator();
     let mut worst: f64 = 0.0;

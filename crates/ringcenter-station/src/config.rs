@@ -277,6 +277,7 @@ impl CycleConfig {
                 // The probe, collapsed to the pusher face, presses on the part with nearly its
                 // full gauging force while the part slides free after a push.
                 bias_force: station.probe.max_force_n * (1.0 - station.probe.face_extension_mm / station.probe.stroke_mm),
+                slide: None,
             },
             settle: 0.2,
             collision_force: 2000.0,

@@ -7,6 +7,7 @@
 //! - [`spindle`]: spindle speed under the centrifugal slip limit (eq. 3.7-3.9).
 //! - [`adaptation`]: the discrete adaptation offset P (eq. 6.16-6.18).
 //! - [`reaction`]: the planner's own stick-slip pushing model (eq. 5.26-5.27) and its table.
+//! - [`servo_slide`]: the slide's carriage and position loop the model's pusher can ride on.
 //! - [`compensation`]: free-sliding compensation (thesis ch. 5, distance and velocity).
 //! - [`friction_estimate`]: live friction estimation from peak force and free slide
 //!   (eq. 6.3-6.15).
@@ -22,6 +23,7 @@ pub mod planner;
 pub mod push_friction;
 pub mod push;
 pub mod reaction;
+pub mod servo_slide;
 pub mod spindle;
 pub mod velocity;
 

@@ -12,9 +12,16 @@
 //! rule of SEED-NOTES section 9). The thesis integrated with modified Euler; this is the
 //! accurate reference it asks for.
 //!
+//! With a [`ServoSlide`] the pusher is the slide's carriage on its position loop instead of a
+//! kinematic path: the path is the loop's reference, and the contact force pushes the
+//! carriage off it by the deviation u, m_c u'' = F_c - F_pid, with the board's PID force held
+//! over each servo period (see [`super::servo_slide`]). The contact then meets a compliant
+//! pusher: a lower impact peak at fast pushes, a coupled mode below the contact frequency.
+//!
 //! [`ReactionTable`] caches, per part, the predictions against push velocity so that a plan
 //! costs an interpolation.
 
+use super::servo_slide::{PidState, ServoSlide};
 use super::{non_negative, positive, PlanningError, G};
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -35,6 +42,9 @@ pub struct ReactionParams {
     /// plunger, collapsed against the pusher face, keeps pressing on the part while it slides
     /// free (0 in the thesis's model). Below the breakaway force.
     pub bias_force: f64,
+    /// The slide's carriage and position loop the pusher rides on; None: the pusher follows
+    /// its path exactly (the thesis's model).
+    pub slide: Option<ServoSlide>,
 }
 
 impl ReactionParams {
@@ -42,7 +52,7 @@ impl ReactionParams {
     /// N s/mm, with mu_k = 0.75 mu_s (the thesis's observed ratio, which SEED-NOTES section 9
     /// finds reproduces its modelled peak force and free slides).
     pub fn thesis(mass: f64) -> ReactionParams {
-        ReactionParams { mass, mu_static: 0.15, mu_kinetic: 0.1125, viscous: 100.0, stiffness: 1.2e6, damping: 1000.0, bias_force: 0.0 }
+        ReactionParams { mass, mu_static: 0.15, mu_kinetic: 0.1125, viscous: 100.0, stiffness: 1.2e6, damping: 1000.0, bias_force: 0.0, slide: None }
     }
 
     /// The same part with another static friction, keeping mu_k / mu_s.
@@ -65,6 +75,9 @@ impl ReactionParams {
             // A part the bias alone keeps sliding would never stop.
             return Err(PlanningError::OutOfRange { name: "bias_force", value: b, min: 0.0, max: self.kinetic_force() });
         }
+        if let Some(s) = &self.slide {
+            s.validate()?;
+        }
         Ok(())
     }
 
@@ -83,14 +96,23 @@ impl ReactionParams {
 
     /// An RK4 step that resolves the contact oscillation (100 steps a period, omega h = 0.063,
     /// where RK4's local error is ~1e-8 of the state) and the damping time constant m / b
-    /// (10 steps), s.
+    /// (10 steps), s. With a servo slide the contact couples part and carriage (their reduced
+    /// mass sets both), and the step divides the servo period so the held force changes on
+    /// step boundaries only.
     pub fn default_step(&self) -> f64 {
-        let period = 1.0 / self.contact_frequency();
+        let m = match &self.slide {
+            Some(s) => self.mass * s.mass / (self.mass + s.mass),
+            None => self.mass,
+        };
+        let period = 2.0 * PI * (m / self.stiffness).sqrt();
         let mut h = period / 100.0;
         if self.damping > 0.0 {
-            h = h.min(0.1 * self.mass / self.damping);
+            h = h.min(0.1 * m / self.damping);
         }
-        h
+        match &self.slide {
+            Some(s) => s.period / (s.period / h).ceil(),
+            None => h,
+        }
     }
 }
 
@@ -235,68 +257,104 @@ enum Kind {
 
 const FORCE_SAMPLES: usize = 256;
 
+/// Part position and velocity, and the carriage's deviation behind the pusher path and its
+/// rate (both zero without a servo slide).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct State {
+    x: f64,
+    v: f64,
+    u: f64,
+    w: f64,
+}
+
 struct Sim<'a, P: PusherPath> {
     p: &'a ReactionParams,
     path: &'a P,
     fs: f64,
     fk: f64,
+    /// The loop's force held over the present servo period, N.
+    held: f64,
 }
 
 impl<P: PusherPath> Sim<'_, P> {
-    /// Compression force expression k delta + b delta' (meaningful in contact).
-    fn force_expr(&self, t: f64, x: f64, v: f64) -> f64 {
+    /// The pusher face: the path less the carriage's deviation.
+    fn pusher(&self, t: f64, s: &State) -> (f64, f64) {
         let (y, yd) = self.path.at(t);
-        self.p.stiffness * (y - x) + self.p.damping * (yd - v)
+        (y - s.u, yd - s.w)
     }
 
-    fn accel(&self, m: Mode, t: f64, x: f64, v: f64) -> f64 {
-        if m.stuck {
-            return 0.0;
-        }
-        let fc = if m.contact { self.force_expr(t, x, v) } else { 0.0 };
-        (fc + self.p.bias_force - self.fk - self.p.viscous * v) / self.p.mass
+    /// Compression force expression k delta + b delta' (meaningful in contact).
+    fn force_expr(&self, t: f64, s: &State) -> f64 {
+        let (y, yd) = self.pusher(t, s);
+        self.p.stiffness * (y - s.x) + self.p.damping * (yd - s.v)
     }
 
-    fn rk4(&self, m: Mode, t: f64, x: f64, v: f64, h: f64) -> (f64, f64) {
+    /// Part and carriage-deviation accelerations.
+    fn accel(&self, m: Mode, t: f64, s: &State) -> (f64, f64) {
+        let fc = if m.contact { self.force_expr(t, s) } else { 0.0 };
+        let a_part = if m.stuck { 0.0 } else { (fc + self.p.bias_force - self.fk - self.p.viscous * s.v) / self.p.mass };
+        let a_dev = match &self.p.slide {
+            Some(sl) => (fc - self.held) / sl.mass,
+            None => 0.0,
+        };
+        (a_part, a_dev)
+    }
+
+    fn deriv(&self, m: Mode, t: f64, s: &State) -> State {
+        let (a, b) = self.accel(m, t, s);
+        State { x: if m.stuck { 0.0 } else { s.v }, v: a, u: s.w, w: b }
+    }
+
+    fn rk4(&self, m: Mode, t: f64, s: &State, h: f64) -> State {
+        let add = |a: &State, k: &State, f: f64| State { x: a.x + f * k.x, v: a.v + f * k.v, u: a.u + f * k.u, w: a.w + f * k.w };
+        let k1 = self.deriv(m, t, s);
+        let k2 = self.deriv(m, t + 0.5 * h, &add(s, &k1, 0.5 * h));
+        let k3 = self.deriv(m, t + 0.5 * h, &add(s, &k2, 0.5 * h));
+        let k4 = self.deriv(m, t + h, &add(s, &k3, h));
+        let mut out = State {
+            x: s.x + h / 6.0 * (k1.x + 2.0 * k2.x + 2.0 * k3.x + k4.x),
+            v: s.v + h / 6.0 * (k1.v + 2.0 * k2.v + 2.0 * k3.v + k4.v),
+            u: s.u + h / 6.0 * (k1.u + 2.0 * k2.u + 2.0 * k3.u + k4.u),
+            w: s.w + h / 6.0 * (k1.w + 2.0 * k2.w + 2.0 * k3.w + k4.w),
+        };
         if m.stuck {
-            return (x, 0.0);
+            out.v = 0.0;
         }
-        let a1 = self.accel(m, t, x, v);
-        let (x2, v2) = (x + 0.5 * h * v, v + 0.5 * h * a1);
-        let a2 = self.accel(m, t + 0.5 * h, x2, v2);
-        let (x3, v3) = (x + 0.5 * h * v2, v + 0.5 * h * a2);
-        let a3 = self.accel(m, t + 0.5 * h, x3, v3);
-        let (x4, v4) = (x + h * v3, v + h * a3);
-        let a4 = self.accel(m, t + h, x4, v4);
-        (x + h / 6.0 * (v + 2.0 * v2 + 2.0 * v3 + v4), v + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4))
+        out
     }
 
     /// Switching functions of a mode; each fires when it crosses zero upward.
-    fn witnesses(&self, m: Mode, t: f64, x: f64, v: f64) -> [(Kind, f64); 2] {
-        let fe = self.force_expr(t, x, v);
-        let (y, _) = self.path.at(t);
-        let touch = (self.p.stiffness * (y - x)).min(fe);
+    fn witnesses(&self, m: Mode, t: f64, s: &State) -> [(Kind, f64); 2] {
+        let fe = self.force_expr(t, s);
+        let (y, _) = self.pusher(t, s);
+        let touch = (self.p.stiffness * (y - s.x)).min(fe);
         match (m.stuck, m.contact) {
             (true, false) => [(Kind::Contact, touch), (Kind::Contact, f64::NEG_INFINITY)],
             (true, true) => [(Kind::Break, fe + self.p.bias_force - self.fs), (Kind::Loss, -fe)],
-            (false, true) => [(Kind::Stop, -v), (Kind::Loss, -fe)],
-            (false, false) => [(Kind::Stop, -v), (Kind::Contact, touch)],
+            (false, true) => [(Kind::Stop, -s.v), (Kind::Loss, -fe)],
+            (false, false) => [(Kind::Stop, -s.v), (Kind::Contact, touch)],
         }
     }
 
     /// Settle the mode at a state: contact if touching, sliding if the force exceeds F_s.
-    fn resolve(&self, mut m: Mode, t: f64, x: f64, v: f64) -> Mode {
-        if m.stuck && m.contact && self.force_expr(t, x, v) + self.p.bias_force > self.fs {
+    fn resolve(&self, mut m: Mode, t: f64, s: &State) -> Mode {
+        if m.stuck && m.contact && self.force_expr(t, s) + self.p.bias_force > self.fs {
             m.stuck = false;
         }
         m
     }
+
+    /// The carriage is back on its path (or there is no carriage).
+    fn slide_at_rest(&self, s: &State) -> bool {
+        self.p.slide.is_none() || (s.u.abs() < 1e-8 && s.w.abs() < 1e-5)
+    }
 }
 
 /// Simulate a push along `path` for at most `duration` s with RK4 step `step` (None: the
-/// part's [`ReactionParams::default_step`]). The part starts at rest at x = 0, touching the
-/// pusher; `stop_after` ends the run once the pusher has stopped (t >= stop_after) and the
-/// part is stuck.
+/// part's [`ReactionParams::default_step`]; with a servo slide a given step is shortened to
+/// divide the servo period). The part starts at rest at x = 0, touching the pusher, the
+/// carriage on its path; `stop_after` ends the run once the pusher has stopped (t >=
+/// stop_after), the part is stuck and the carriage is back on its path.
 pub fn simulate<P: PusherPath>(
     params: &ReactionParams,
     path: &P,
@@ -306,14 +364,25 @@ pub fn simulate<P: PusherPath>(
 ) -> Result<PushOutcome, PlanningError> {
     params.validate()?;
     let duration = positive("duration", duration)?;
-    let h = match step {
+    let mut h = match step {
         Some(h) => positive("step", h)?,
         None => params.default_step(),
     };
-    let sim = Sim { p: params, path, fs: params.static_force(), fk: params.kinetic_force() };
-    let (mut t, mut x, mut v) = (0.0, 0.0, 0.0);
+    // Steps per servo tick (the held force changes on grid points only).
+    let per_tick = match &params.slide {
+        Some(s) => {
+            let n = (s.period / h).ceil().max(1.0);
+            h = s.period / n;
+            n as usize
+        }
+        None => 0,
+    };
+    let mut sim = Sim { p: params, path, fs: params.static_force(), fk: params.kinetic_force(), held: 0.0 };
+    let mut pid = PidState::default();
+    let mut t = 0.0;
+    let mut s = State::default();
     // Touching at t = 0: in contact if the pusher is closing in.
-    let mut mode = sim.resolve(Mode { stuck: true, contact: path.at(0.0).1 > 0.0 }, 0.0, 0.0, 0.0);
+    let mut mode = sim.resolve(Mode { stuck: true, contact: path.at(0.0).1 > 0.0 }, 0.0, &s);
 
     let total_steps = (duration / h).ceil() as usize;
     let decim = total_steps.div_ceil(FORCE_SAMPLES).max(1);
@@ -342,30 +411,31 @@ pub fn simulate<P: PusherPath>(
     let (mut g_lo, mut g_hi) = (f64::INFINITY, f64::NEG_INFINITY);
     let mut flight_start: Option<f64> = if mode.contact { None } else { Some(0.0) };
 
-    let mut observe = |t: f64, x: f64, v: f64, mode: Mode, out: &mut PushOutcome| {
+    let observe = |t: f64, s: &State, mode: Mode, sim: &Sim<P>, out: &mut PushOutcome, f_lo: &mut f64, f_hi: &mut f64, g_lo: &mut f64, g_hi: &mut f64| {
         let (y, _) = path.at(t);
-        let fc = if mode.contact { sim.force_expr(t, x, v).max(0.0) } else { 0.0 };
+        let fc = if mode.contact { sim.force_expr(t, s).max(0.0) } else { 0.0 };
         out.peak_force = out.peak_force.max(fc);
-        out.max_lead = out.max_lead.max(x - y);
-        out.peak_velocity = out.peak_velocity.max(v);
+        out.max_lead = out.max_lead.max(s.x - (y - s.u));
+        out.peak_velocity = out.peak_velocity.max(s.v);
         if t >= window {
-            f_lo = f_lo.min(fc);
-            f_hi = f_hi.max(fc);
-            g_lo = g_lo.min(x - y);
-            g_hi = g_hi.max(x - y);
+            // Fluctuation against the commanded path (what the twin's metric reads).
+            *f_lo = f_lo.min(fc);
+            *f_hi = f_hi.max(fc);
+            *g_lo = g_lo.min(s.x - y);
+            *g_hi = g_hi.max(s.x - y);
         }
         fc
     };
-    observe(0.0, x, v, mode, &mut out);
+    observe(0.0, &s, mode, &sim, &mut out, &mut f_lo, &mut f_hi, &mut g_lo, &mut g_hi);
 
     for n in 1..=total_steps {
         let t_end = n as f64 * h;
         // Integrate to the grid point, splitting at every event inside the step.
         while t < t_end {
             let dt = t_end - t;
-            let w0 = sim.witnesses(mode, t, x, v);
-            let (x1, v1) = sim.rk4(mode, t, x, v, dt);
-            let w1 = sim.witnesses(mode, t + dt, x1, v1);
+            let w0 = sim.witnesses(mode, t, &s);
+            let s1 = sim.rk4(mode, t, &s, dt);
+            let w1 = sim.witnesses(mode, t + dt, &s1);
             let mut first: Option<(f64, Kind)> = None;
             for i in 0..2 {
                 if w0[i].1 < 0.0 && w1[i].1 >= 0.0 {
@@ -373,8 +443,8 @@ pub fn simulate<P: PusherPath>(
                     let (mut lo, mut hi) = (0.0, dt);
                     for _ in 0..48 {
                         let mid = 0.5 * (lo + hi);
-                        let (xm, vm) = sim.rk4(mode, t, x, v, mid);
-                        if sim.witnesses(mode, t + mid, xm, vm)[i].1 >= 0.0 {
+                        let sm = sim.rk4(mode, t, &s, mid);
+                        if sim.witnesses(mode, t + mid, &sm)[i].1 >= 0.0 {
                             hi = mid;
                         } else {
                             lo = mid;
@@ -387,70 +457,73 @@ pub fn simulate<P: PusherPath>(
             }
             match first {
                 None => {
-                    x = x1;
-                    v = v1;
+                    s = s1;
                     t = t_end;
                 }
                 Some((tau, kind)) => {
-                    let (xe, ve) = sim.rk4(mode, t, x, v, tau);
+                    s = sim.rk4(mode, t, &s, tau);
                     t += tau;
-                    x = xe;
-                    v = ve;
                     match kind {
                         Kind::Contact => {
                             mode.contact = true;
                             if let Some(x0) = flight_start.take() {
-                                out.free_slide = out.free_slide.max(x - x0);
+                                out.free_slide = out.free_slide.max(s.x - x0);
                             }
                         }
                         Kind::Loss => {
                             mode.contact = false;
                             out.contact_losses += 1;
-                            flight_start = Some(x);
+                            flight_start = Some(s.x);
                         }
                         Kind::Break => {
                             mode.stuck = false;
                             out.breakaways += 1;
                         }
                         Kind::Stop => {
-                            v = 0.0;
-                            let fc = if mode.contact { sim.force_expr(t, x, 0.0) } else { 0.0 };
+                            s.v = 0.0;
+                            let fc = if mode.contact { sim.force_expr(t, &s) } else { 0.0 };
                             if fc + params.bias_force <= sim.fs {
                                 mode.stuck = true;
                                 if let (false, Some(x0)) = (mode.contact, flight_start) {
-                                    out.free_slide = out.free_slide.max(x - x0);
+                                    out.free_slide = out.free_slide.max(s.x - x0);
                                 }
                             }
                         }
                     }
                     let before = mode.stuck;
-                    mode = sim.resolve(mode, t, x, v);
+                    mode = sim.resolve(mode, t, &s);
                     if before && !mode.stuck {
                         out.breakaways += 1;
                     }
-                    observe(t, x, v, mode, &mut out);
+                    observe(t, &s, mode, &sim, &mut out, &mut f_lo, &mut f_hi, &mut g_lo, &mut g_hi);
                 }
             }
         }
-        let fc = observe(t, x, v, mode, &mut out);
+        // The board's tick: a new force to hold over the next period.
+        if per_tick > 0 && n % per_tick == 0 {
+            if let Some(sl) = &params.slide {
+                sim.held = pid.tick(sl, s.u);
+            }
+        }
+        let fc = observe(t, &s, mode, &sim, &mut out, &mut f_lo, &mut f_hi, &mut g_lo, &mut g_hi);
         if n % decim == 0 && n_forces < FORCE_SAMPLES {
             forces[n_forces] = fc;
             n_forces += 1;
         }
         out.steps = n;
         if let Some(ts) = stop_after {
-            if t >= ts && mode.stuck && path.at(t).1 == 0.0 {
+            if t >= ts && mode.stuck && path.at(t).1 == 0.0 && sim.slide_at_rest(&s) {
                 out.settled = true;
                 break;
             }
         }
     }
     if let (Some(x0), false) = (flight_start, mode.contact) {
-        out.free_slide = out.free_slide.max(x - x0);
+        out.free_slide = out.free_slide.max(s.x - x0);
     }
     out.duration = t;
-    out.final_position = x;
-    out.final_velocity = v;
+    out.final_position = s.x;
+    out.final_velocity = s.v;
     if f_hi >= f_lo {
         out.force_swing = f_hi - f_lo;
         out.position_fluctuation = g_hi - g_lo;
