@@ -7,6 +7,8 @@
 //!
 //!     cargo run --release -p ringcenter-sim --example reaction_vs_twin [PART] [MU_S]
 
+use ringcenter_core::planning::compensation::landing_position;
+use ringcenter_core::planning::push_friction::{estimate_push, PushObservation};
 use ringcenter_core::planning::reaction::{mm_per_min, simulate, ConstantVelocity, ReactionParams, TableConfig};
 use ringcenter_core::planning::servo_slide::ServoSlide;
 use ringcenter_presets::{load_part, load_station, PartPreset};
@@ -65,5 +67,32 @@ fn main() {
             c.free_slide * 1e6,
             hz(c.force_frequency)
         );
+    }
+    // Finite pushes as the cycle makes them (touch at the plateau, travel past contact, stop
+    // at the slide's acceleration): the part's move beyond the travel, twin against models.
+    println!("finite pushes: v mm/min, travel mm | twin move - travel um | rigid | servo | mu from the slide: rigid, servo");
+    for vm in [1000.0, 2000.0, 3000.0, 4500.0] {
+        for travel in [0.5e-3, 2e-3, 5e-3] {
+            let v = mm_per_min(vm);
+            let mut spec = PushSpec::new(v, travel);
+            spec.gap = v * v / (2.0 * accel) + 0.5e-3;
+            spec.settle = 1.0;
+            let twin = run_push(&mut SimStation::new(&s, &p, &SimOptions::default()), &spec).unwrap().0;
+            let r = landing_position(&rigid, v, travel, accel).unwrap();
+            let c = landing_position(&servo, v, travel, accel).unwrap();
+            let d = twin.part_displacement_um * 1e-6 - travel;
+            let obs = PushObservation { velocity: v, travel, decel: accel, peak_force: None, free_slide: Some(d) };
+            let nominal = |m: &ReactionParams| ReactionParams { mu_static: 0.15, mu_kinetic: 0.1125, ..*m };
+            let mu = |m: &ReactionParams| estimate_push(&nominal(m), &obs).unwrap().map_or(f64::NAN, |e| e.mu_static);
+            println!(
+                "{vm:6.0} {:4.1} | {:8.1} | {:8.1} | {:8.1} | {:.4} {:.4}",
+                travel * 1e3,
+                d * 1e6,
+                (r - travel) * 1e6,
+                (c - travel) * 1e6,
+                mu(&rigid),
+                mu(&servo)
+            );
+        }
     }
 }

@@ -24,7 +24,7 @@ use ringcenter_sim::{SimOptions, SimStation};
 const NOMINAL_MU: f64 = 0.15;
 
 /// The planner's estimator for the part, built as the cycle builds its nominal model (the
-/// preset's default viscous term, the probe's bias force) over 0.5-1.6 x nominal and
+/// preset's default viscous term, the probe's bias force, the station's slide loop) over 0.5-1.6 x
 /// 500-5000 mm/min.
 fn estimator() -> FrictionEstimator {
     let s = load_station("thesis-prototype").unwrap();
@@ -72,7 +72,7 @@ fn estimate(est: &FrictionEstimator, o: &PushOutcome, v: f64) -> FrictionEstimat
 /// What carries over from model to twin: the peak force's sensitivity to mu (thesis eq. 6.5,
 /// dF/dmu = 146.2 N for this part). The twin's slope between mu_s 0.10 and 0.20, at 3000 and
 /// 5000 mm/min, within 20% of the slope the estimator derived from the planner's model at
-/// that velocity. Measured: twin 140.4 / 138.0 N, model 124.4 / 119.7 N.
+/// that velocity. Measured: twin 140.4 / 138.0 N, model with the servo slide 138.0 / 131.1 N (rigid pusher: 124.4 / 119.7 N).
 #[test]
 fn friction_force_sensitivity_carries_over_to_the_twin() {
     let est = estimator();
@@ -93,17 +93,17 @@ fn friction_force_sensitivity_carries_over_to_the_twin() {
     }
 }
 
-/// The band. Fails on the twin: the planner's model has no servo slide, and the
-/// impact part of the peak force (proportional to v, 170-270 N here) is 55-94 N below the
-/// model's at 3000-5000 mm/min while mu moves it by only 14 N over 0.10-0.20; the force
-/// estimate clamps at 0.0375 (the sweep's floor). The twin also slides 13-16% further than the
-/// model (0.084 / 0.122 / 0.167 from the slide for 0.10 / 0.141 / 0.20). Combined: -33% to -52%.
-/// A single force bias calibrated on a part of known friction (the thesis's eq. 6.1, +14.1 N)
-/// does not fix it, as the model error grows with v (docs/shaping.md).
+/// The band, on the planner's model with the servo-compliant pusher (the station
+/// preset's 4 kg carriage and 50 Hz triple-pole loop at 5 kHz; the part's friction the only
+/// unknown). Measured (docs/shaping.md): combined +5.4% to +9.9% (worst 0.10 at 5000 mm/min);
+/// the free slide alone -4.9% to +0.1%, the force alone +17% to +25% (the twin's presliding
+/// spring adds ~3.5 N to the impact peak the model lacks; with the twin's rigid stick-slip the
+/// two peaks agree within 0.4 N). The cycle estimates from the free slide alone, so it is held
+/// to the same band here.
 #[test]
 fn friction_estimate_within_10_percent_at_3000_mm_per_min_and_above() {
     let est = estimator();
-    let mut worst: f64 = 0.0;
+    let (mut worst, mut worst_slide): (f64, f64) = (0.0, 0.0);
     for &mu in &[0.10, 0.141, 0.20] {
         for &vm in &[3000.0, 4000.0, 5000.0] {
             let v = mm_per_min(vm);
@@ -115,7 +115,9 @@ fn friction_estimate_within_10_percent_at_3000_mm_per_min_and_above() {
                 o.peak_force_n, o.max_free_sliding_um, e.from_force, e.from_slide, e.mu_static, 100.0 * err, e.force_weight
             );
             worst = worst.max(err.abs());
+            worst_slide = worst_slide.max((e.from_slide.unwrap() - mu).abs() / mu);
         }
     }
     assert!(worst <= 0.10, "worst error {:.1}%", 100.0 * worst);
+    assert!(worst_slide <= 0.10, "worst error from the free slide alone {:.1}%", 100.0 * worst_slide);
 }

@@ -9,6 +9,7 @@ use ringcenter_core::planning::adaptation::AdaptationConfig;
 use ringcenter_core::planning::compensation::CompensationConfig;
 use ringcenter_core::planning::push::MoveParams;
 use ringcenter_core::planning::reaction::ReactionParams;
+use ringcenter_core::planning::servo_slide::ServoSlide;
 use ringcenter_presets::{PartPreset, StationPreset};
 use std::f64::consts::TAU;
 
@@ -109,6 +110,11 @@ pub struct CycleConfig {
     pub bandstop_min_mass: f64,
     /// The planner's reaction model of the part (nominal values, not the truth).
     pub reaction: ReactionParams,
+    /// The slide's carriage and position loop as the station preset gives them (mass,
+    /// stiffness bandwidth, servo rate). The friction estimate's model pushes with this
+    /// compliant pusher; compensation keeps the rigid pusher of `reaction` (docs/planning.md,
+    /// "The servo-compliant pusher", has the batches behind that choice).
+    pub slide_loop: Option<ServoSlide>,
     pub compensation_config: CompensationConfig,
     /// Live friction estimation (thesis ch. 6): after each judged push, estimate mu_s from
     /// its peak force and free slide and plan the next pushes with it.
@@ -279,6 +285,7 @@ impl CycleConfig {
                 bias_force: station.probe.max_force_n * (1.0 - station.probe.face_extension_mm / station.probe.stroke_mm),
                 slide: None,
             },
+            slide_loop: ServoSlide::triple_pole(station.slide.moving_mass_kg, station.slide.stiffness_bandwidth_hz, station.slide.servo_rate_hz).ok(),
             settle: 0.2,
             collision_force: 2000.0,
             unplanned_contact_force: 20.0,
@@ -299,6 +306,11 @@ impl CycleConfig {
                 QuantumPush { velocity: 0.5e-3, travel: 40e-6, initial: 3.0 * jump }
             }),
         }
+    }
+
+    /// The model the friction estimate inverts: the nominal part on the slide's loop.
+    pub fn estimation_model(&self) -> ReactionParams {
+        ReactionParams { slide: self.slide_loop, ..self.reaction }
     }
 
     pub fn servo_period(&self) -> f64 {

@@ -484,7 +484,7 @@ impl Cycle {
     fn learn_friction(&mut self, t: f64, number: usize, mut obs: PushObservation, moved: f64) {
         let free_slide = moved - obs.travel;
         obs.free_slide = Some(free_slide);
-        let Ok(Some(est)) = estimate_push(&self.cfg.reaction, &obs) else { return };
+        let Ok(Some(est)) = estimate_push(&self.cfg.estimation_model(), &obs) else { return };
         let nominal = self.cfg.reaction.mu_static;
         let f = self.cfg.friction_max_factor;
         self.friction_sum.0 += est.mu_static;

@@ -7,16 +7,20 @@
 //!
 //! [`super::friction_estimate::FrictionEstimator`] fits constant-velocity pushes (the thesis's
 //! experiment); a cycle's push is a finite trapezoid whose free slide is what the part travels
-//! after the pusher stops, so its curves are made here for the push actually made. The sweep
-//! costs `MU_POINTS` reaction simulations (the planner's landing search costs more), once per
-//! push, in the modelling task's time, never in the servo tick.
+//! after the pusher stops, so its curves are made here for the push actually made. That curve
+//! is not monotone for long pushes (see [`invert`]): a push whose measurement does not fix mu
+//! teaches nothing. The cycle gives the nominal model on the slide's servo loop
+//! (`ReactionParams::slide`), which follows the twin's finite pushes within a few percent
+//! where the rigid pusher is off by up to 60% (docs/planning.md). The sweep costs `MU_POINTS`
+//! reaction simulations (the planner's landing search costs more), once per push, in the
+//! modelling task's time, never in the servo tick.
 
 use super::friction_estimate::FrictionEstimate;
 use super::reaction::{simulate, FinitePush, ReactionParams};
 use super::{non_negative, positive, PlanningError};
 
 /// Points of the mu sweep.
-pub const MU_POINTS: usize = 9;
+pub const MU_POINTS: usize = 17;
 
 /// The sweep spans this factor below and above the nominal mu_s.
 const SPAN: f64 = 2.5;
@@ -49,27 +53,58 @@ fn model(nominal: &ReactionParams, mu: f64, o: &PushObservation) -> Result<(f64,
     Ok((out.peak_force, (out.final_position - o.travel).max(0.0)))
 }
 
-/// Invert a sampled curve y(mu) at `y` by linear interpolation on the segment that brackets
-/// it (the first one found, scanning up in mu); outside the sweep, the nearer end's segment
-/// extrapolates. Returns mu and the local slope dy/dmu.
-fn invert(mu: &[f64], ys: &[f64], y: f64) -> Option<(f64, f64)> {
+/// Crossings of one measured value farther apart than this factor make the measurement
+/// ambiguous.
+const AMBIGUITY: f64 = 1.3;
+
+/// Invert a sampled curve y(mu) at `y` by linear interpolation. Returns mu and the local slope
+/// dy/dmu, or None when the measurement does not fix mu.
+///
+/// A finite push's free slide is not monotone in mu: the pusher stops at whatever phase of
+/// the stick-slip it is in, so a long push's curve wiggles and one measured value has several
+/// solutions. The crossing nearest `prior` (in log mu) is taken if every crossing lies within
+/// [`AMBIGUITY`] of it and the curve is monotone from the prior to it and a segment beyond
+/// (the solution is on the prior's branch; a wiggle may hide crossings between the sweep's
+/// points); otherwise the push says nothing about friction. Outside the sweep, the nearer
+/// end's segment extrapolates under the same condition.
+fn invert(mu: &[f64], ys: &[f64], y: f64, prior: f64) -> Option<(f64, f64)> {
     let n = mu.len();
+    let slope = |i: usize| (ys[i + 1] - ys[i]) / (mu[i + 1] - mu[i]);
     let seg = |i: usize| -> Option<(f64, f64)> {
-        let s = (ys[i + 1] - ys[i]) / (mu[i + 1] - mu[i]);
+        let s = slope(i);
         (s.abs() > 1e-15).then(|| (mu[i] + (y - ys[i]) / s, s))
     };
+    // The segment holding the prior: the solution must lie on the prior's branch.
+    let ip = mu.iter().position(|&m| m > prior).map_or(n - 2, |k| k.saturating_sub(1).min(n - 2));
+    // Same slope sign on every segment from the prior's to i, one more either side.
+    let monotone_at = |i: usize| {
+        let s = slope(i).signum();
+        (i.min(ip).saturating_sub(1)..=(i.max(ip) + 1).min(n - 2)).all(|j| slope(j).signum() == s)
+    };
+    let far = |m: f64| (m.max(1e-12) / prior).ln().abs();
+    let (mut best, mut lo, mut hi): (Option<(usize, f64, f64)>, f64, f64) = (None, f64::INFINITY, 0.0);
     for i in 0..n - 1 {
         let (a, b) = (ys[i], ys[i + 1]);
         if (a - y) * (b - y) <= 0.0 && a != b {
-            return seg(i);
+            if let Some((m, s)) = seg(i) {
+                lo = lo.min(m);
+                hi = hi.max(m);
+                if best.is_none_or(|(_, bm, _)| far(m) < far(bm)) {
+                    best = Some((i, m, s));
+                }
+            }
         }
     }
+    if let Some((i, m, s)) = best {
+        return (hi <= AMBIGUITY * lo && monotone_at(i)).then_some((m, s));
+    }
     // Outside the swept range: extrapolate from the end whose value is nearer.
-    let (lo, hi) = (ys[0], ys[n - 1]);
-    if (y - lo).abs() <= (y - hi).abs() {
-        seg(0)
+    let (y_lo, y_hi) = (ys[0], ys[n - 1]);
+    let i = if (y - y_lo).abs() <= (y - y_hi).abs() { 0 } else { n - 2 };
+    if monotone_at(i) {
+        seg(i)
     } else {
-        seg(n - 2)
+        None
     }
 }
 
@@ -111,11 +146,11 @@ pub fn estimate_push(nominal: &ReactionParams, o: &PushObservation) -> Result<Op
     let (force_range, slide_range) = (range(&force), range(&slide));
     let clamp = |m: f64| m.clamp(lo, 1.5 * hi);
     let from_force = match o.peak_force {
-        Some(f) if force_range > 1e-9 => invert(&mu, &force, f).map(|(m, s)| (clamp(m), s.abs())),
+        Some(f) if force_range > 1e-9 => invert(&mu, &force, f, mu0).map(|(m, s)| (clamp(m), s.abs())),
         _ => None,
     };
     let from_slide = match o.free_slide {
-        Some(d) if slide_range > 1e-9 => invert(&mu, &slide, d.max(0.0)).map(|(m, s)| (clamp(m), s.abs() * force_range.max(1e-9) / slide_range)),
+        Some(d) if slide_range > 1e-9 => invert(&mu, &slide, d.max(0.0), mu0).map(|(m, s)| (clamp(m), s.abs() * force_range.max(1e-9) / slide_range)),
         _ => None,
     };
     let wf = from_force.map_or(0.0, |(_, w)| w);
@@ -158,5 +193,25 @@ mod tests {
         assert_eq!(estimate_push(&nominal, &o).unwrap(), None);
         let bad = PushObservation { peak_force: Some(f64::NAN), ..o };
         assert!(estimate_push(&nominal, &bad).is_err());
+    }
+
+    /// A curve with two branches: a value met only on the far branch says nothing; one met on
+    /// the prior's branch inverts there.
+    #[test]
+    fn a_measurement_off_the_priors_branch_is_no_estimate() {
+        let mu = [0.06, 0.08, 0.10, 0.12, 0.14, 0.16, 0.18, 0.20];
+        // Falls to a minimum at 0.10, rises after it (a long push's stick-slip phase).
+        let ys = [1.5, 1.2, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5];
+        let (m, _) = invert(&mu, &ys, 2.25, 0.15).unwrap();
+        assert!((m - 0.15).abs() < 1e-12, "{m}");
+        // 1.3 is met on both branches (0.073 and 0.112): ambiguous.
+        assert_eq!(invert(&mu, &ys, 1.3, 0.15), None);
+        // 1.1 is met near the minimum only, but the curve is not monotone from there to the
+        // prior: the sweep may have missed crossings.
+        assert_eq!(invert(&mu, &ys, 1.1, 0.15), None);
+        // Monotone everywhere: inverted.
+        let mono = [4.0, 3.5, 3.0, 2.5, 2.0, 1.5, 1.0, 0.5];
+        let (m, s) = invert(&mu, &mono, 2.25, 0.15).unwrap();
+        assert!((m - 0.13).abs() < 1e-12 && s < 0.0);
     }
 }
