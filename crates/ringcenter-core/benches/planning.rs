@@ -7,7 +7,9 @@ use ringcenter_core::planning::compensation::CompensationConfig;
 use ringcenter_core::planning::friction_estimate::FrictionEstimator;
 use ringcenter_core::planning::planner::{PlanInput, Planner};
 use ringcenter_core::planning::push::MoveParams;
+use ringcenter_core::planning::push_friction::{estimate_push, PushObservation};
 use ringcenter_core::planning::reaction::{mm_per_min, simulate, ConstantVelocity, ReactionParams, ReactionTable, TableConfig};
+use ringcenter_core::planning::servo_slide::ServoSlide;
 use ringcenter_core::planning::velocity::EnergyBalance;
 
 fn benches(c: &mut Criterion) {
@@ -36,6 +38,12 @@ fn benches(c: &mut Criterion) {
         b.iter(|| simulate(&p, &ConstantVelocity(mm_per_min(1000.0)), 0.3, None, None).unwrap())
     });
 
+    // The same part on the prototype's servo slide (4 kg carriage, 50 Hz loop, 5 kHz servo).
+    let servo = ReactionParams { slide: Some(ServoSlide::triple_pole(4.0, 50.0, 5000.0).unwrap()), ..p };
+    c.bench_function("reaction_push_servo_18_9kg_1000mm_min_0_3s", |b| {
+        b.iter(|| simulate(&servo, &ConstantVelocity(mm_per_min(1000.0)), 0.3, None, None).unwrap())
+    });
+
     let mut g = c.benchmark_group("builds");
     g.sample_size(10);
     g.bench_function("reaction_table_18_9kg", |b| b.iter(|| ReactionTable::build(&p, &TableConfig::DEFAULT).unwrap()));
@@ -44,6 +52,14 @@ fn benches(c: &mut Criterion) {
     let mus: Vec<f64> = (0..12).map(|i| 0.15 * (0.5 + 0.1 * i as f64)).collect();
     let vs: Vec<f64> = [500.0, 750.0, 1000.0, 1500.0, 2000.0, 3000.0, 4000.0, 5000.0].iter().map(|&v| mm_per_min(v)).collect();
     g.bench_function("friction_estimator_18_9kg", |b| b.iter(|| FrictionEstimator::build(&p, &mus, &vs, &TableConfig::DEFAULT).unwrap()));
+    g.bench_function("reaction_table_servo_18_9kg", |b| b.iter(|| ReactionTable::build(&servo, &TableConfig::DEFAULT).unwrap()));
+    let light_servo = ReactionParams { slide: servo.slide, ..light };
+    g.bench_function("reaction_table_servo_0_8kg", |b| b.iter(|| ReactionTable::build(&light_servo, &TableConfig::DEFAULT).unwrap()));
+    g.bench_function("friction_estimator_servo_18_9kg", |b| b.iter(|| FrictionEstimator::build(&servo, &mus, &vs, &TableConfig::DEFAULT).unwrap()));
+    // One cycle push's estimate (the modelling task's work after a judged push).
+    let obs = PushObservation { velocity: mm_per_min(1500.0), travel: 1e-3, decel: 2.56, peak_force: None, free_slide: Some(300e-6), table_rate: 3.0, offset: 1.2e-3 };
+    let servo_bias = ReactionParams { bias_force: 0.686, ..servo };
+    g.bench_function("push_estimate_servo_18_9kg", |b| b.iter(|| estimate_push(&servo_bias, black_box(&obs)).unwrap()));
     g.finish();
 }
 

@@ -3,7 +3,8 @@
 //! docs/planning.md): `servo_model SEED [CYCLES]`; SERVO=1 gives the planner's model the
 //! station's slide loop, SERVO=0 takes it away, unset keeps `CycleConfig::new`'s choice;
 //! BANDSTOP=1 turns the heavy parts' shaping on (its `auto` band from the same model);
-//! PARTS=thesis-part-4 restricts the batch.
+//! SLIDE_LOOP=0 takes the slide loop out of the models built from `CycleConfig::slide_loop`
+//! (the friction estimate's); PARTS=thesis-part-4 restricts the batch.
 use ringcenter_core::planning::servo_slide::ServoSlide;
 use ringcenter_presets::*;
 use ringcenter_runner::batch::{run_batch, BatchSpec};
@@ -27,6 +28,9 @@ fn main() {
                 Some(false) => c.reaction.slide = None,
                 None => {}
             }
+            if flag("SLIDE_LOOP") == Some(false) {
+                c.slide_loop = None;
+            }
             if let Some(b) = flag("BANDSTOP") {
                 c.bandstop = b;
             }
@@ -36,7 +40,7 @@ fn main() {
     let spec = BatchSpec { station, parts, cycles, seed, offset_min: 1e-3, offset_max: 20e-3 };
     let t0 = std::time::Instant::now();
     let rows = run_batch(&spec, &|| {}).unwrap();
-    println!("seed {seed}, SERVO {:?}, BANDSTOP {:?}, {:.1} s wall", flag("SERVO"), flag("BANDSTOP"), t0.elapsed().as_secs_f64());
+    println!("seed {seed}, SERVO {:?}, SLIDE_LOOP {:?}, BANDSTOP {:?}, {:.1} s wall", flag("SERVO"), flag("SLIDE_LOOP"), flag("BANDSTOP"), t0.elapsed().as_secs_f64());
     println!("| part | centred | time mean / median / p95 / max (s) | pushes | overshoots / cycle | angular error < 1 mm / all (deg) | faults |");
     for r in rows {
         let t = r.cycle_time_s;

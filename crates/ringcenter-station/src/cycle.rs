@@ -476,6 +476,8 @@ impl Cycle {
             decel: p.plan.push.accel,
             peak_force: self.cfg.friction_from_force.then_some(p.peak_force),
             free_slide: None,
+            table_rate: self.spindle_speed,
+            offset: p.before.offset,
         };
         Some((p.number, obs))
     }

@@ -9,7 +9,17 @@
 //! experiment); a cycle's push is a finite trapezoid whose free slide is what the part travels
 //! after the pusher stops, so its curves are made here for the push actually made. That curve
 //! is not monotone for long pushes (see [`invert`]): a push whose measurement does not fix mu
-//! teaches nothing. The cycle gives the nominal model on the slide's servo loop
+//! teaches nothing.
+//!
+//! The cycle pushes on a turning table: once the part leaves the pusher it slides on a surface
+//! turning under it at the spindle's rate, so in the table frame (where the cycle measures
+//! the move, as the distance between the centres before and after) Coriolis turns its
+//! velocity at 2 w and the centrifugal term pulls it outward; at the cycle's 60 rpm a 50 ms
+//! slide turns by 35 deg. The 1-D model's free slide is therefore re-flown in 2-D: the launch
+//! speed that gives the 1-D free slide under the same friction, viscous and bias forces, then a
+//! point sliding on the turning table from where the push left it ([`turning_table_slide`]).
+//!
+//! The cycle gives the nominal model on the slide's servo loop
 //! (`ReactionParams::slide`), which follows the twin's finite pushes within a few percent
 //! where the rigid pusher is off by up to 60% (docs/planning.md). The sweep costs `MU_POINTS`
 //! reaction simulations (the planner's landing search costs more), once per push, in the
@@ -39,6 +49,78 @@ pub struct PushObservation {
     /// Measured part move minus `travel`, m (None: not used). Negative values (the part moved
     /// less than the pusher travelled) are read as no free slide.
     pub free_slide: Option<f64>,
+    /// Spindle rate during the push, rad/s (0: a still table, the thesis's experiment).
+    pub table_rate: f64,
+    /// Distance of the part's centre from the spindle axis when the push began, m.
+    pub offset: f64,
+}
+
+/// Integration step of the free slide on the turning table, s.
+const FLIGHT_STEP: f64 = 1e-4;
+
+/// Launch speed (m/s) at which a part sliding along a line under kinetic force `c` (N, bias
+/// already taken off), viscous `kv` (N s/m) and mass `m` slides `s` m before it stops.
+fn launch_speed(s: f64, c: f64, kv: f64, m: f64) -> f64 {
+    let dist = |u: f64| if kv > 0.0 { m / kv * (u - c / kv * (1.0 + kv * u / c).ln()) } else { m * u * u / (2.0 * c) };
+    let (mut lo, mut hi) = (0.0, 0.01);
+    while dist(hi) < s && hi < 1e3 {
+        hi *= 2.0;
+    }
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if dist(mid) < s {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// The free slide the cycle measures after a push whose 1-D model slides `slide_1d` m on a
+/// still table: the same launch flown on the table turning at `o.table_rate`, from the
+/// centre's position where the push left it (`o.offset - o.travel` from the axis, along the
+/// push), in the table frame: m r'' = -2 m w x r' + m w^2 r - F_k r'/|r'| - k_v r' + bias
+/// (along the push). Returns the straight-line move (push travel plus flight) less `o.travel`,
+/// as the cycle measures it (the distance between the centres before and after).
+pub fn turning_table_slide(p: &ReactionParams, slide_1d: f64, o: &PushObservation) -> f64 {
+    let w = o.table_rate;
+    if slide_1d <= 0.0 || w == 0.0 {
+        return slide_1d.max(0.0);
+    }
+    let (m, fk, kv, bias) = (p.mass, p.kinetic_force(), p.viscous, p.bias_force);
+    let u0 = launch_speed(slide_1d, fk - bias, kv, m);
+    // Push along -x toward the axis; the part leaves the pusher at x = offset - travel.
+    let acc = |r: [f64; 2], v: [f64; 2]| -> [f64; 2] {
+        let sp = (v[0] * v[0] + v[1] * v[1]).sqrt().max(1e-12);
+        [
+            2.0 * w * v[1] + w * w * r[0] - (fk * v[0] / sp + kv * v[0] + bias) / m,
+            -2.0 * w * v[0] + w * w * r[1] - (fk * v[1] / sp + kv * v[1]) / m,
+        ]
+    };
+    let start = [o.offset - o.travel, 0.0];
+    let (mut r, mut v) = (start, [-u0, 0.0]);
+    let h = FLIGHT_STEP;
+    // Kinetic friction alone stops the part within u0 / (F_k / m); the limit only guards.
+    let max_steps = (4.0 * u0 / ((fk - bias) / m) / h) as usize + 100;
+    for _ in 0..max_steps {
+        let speed = (v[0] * v[0] + v[1] * v[1]).sqrt();
+        // Friction takes (F_k / m) h of speed a step: below that the part has stopped.
+        if speed <= (fk / m) * h {
+            break;
+        }
+        let add = |a: [f64; 2], k: [f64; 2], f: f64| [a[0] + f * k[0], a[1] + f * k[1]];
+        let (k1r, k1v) = (v, acc(r, v));
+        let (k2r, k2v) = (add(v, k1v, 0.5 * h), acc(add(r, k1r, 0.5 * h), add(v, k1v, 0.5 * h)));
+        let (k3r, k3v) = (add(v, k2v, 0.5 * h), acc(add(r, k2r, 0.5 * h), add(v, k2v, 0.5 * h)));
+        let (k4r, k4v) = (add(v, k3v, h), acc(add(r, k3r, h), add(v, k3v, h)));
+        for i in 0..2 {
+            r[i] += h / 6.0 * (k1r[i] + 2.0 * k2r[i] + 2.0 * k3r[i] + k4r[i]);
+            v[i] += h / 6.0 * (k1v[i] + 2.0 * k2v[i] + 2.0 * k3v[i] + k4v[i]);
+        }
+    }
+    let d = [-o.travel + (r[0] - start[0]), r[1] - start[1]];
+    ((d[0] * d[0] + d[1] * d[1]).sqrt() - o.travel).max(0.0)
 }
 
 /// Peak force and free slide (final part position minus travel) the model gives for this push
@@ -50,7 +132,8 @@ fn model(nominal: &ReactionParams, mu: f64, o: &PushObservation) -> Result<(f64,
     let decel_part = (p.kinetic_force() - p.bias_force) / p.mass;
     let slide_time = 4.0 * o.velocity / decel_part.max(1e-3) + 0.1;
     let out = simulate(&p, &path, end + slide_time + 0.05, None, Some(end))?;
-    Ok((out.peak_force, (out.final_position - o.travel).max(0.0)))
+    let still = (out.final_position - o.travel).max(0.0);
+    Ok((out.peak_force, turning_table_slide(&p, still, o)))
 }
 
 /// Crossings of one measured value farther apart than this factor make the measurement
@@ -122,6 +205,8 @@ pub fn estimate_push(nominal: &ReactionParams, o: &PushObservation) -> Result<Op
     if let Some(d) = o.free_slide {
         super::finite("free_slide", d)?;
     }
+    super::finite("table_rate", o.table_rate)?;
+    non_negative("offset", o.offset)?;
     let mu0 = nominal.mu_static;
     // Below the friction at which the kinetic force no longer exceeds the probe's bias force
     // the model's part never stops: the sweep starts above it.
@@ -178,7 +263,7 @@ mod tests {
     fn recovers_the_models_own_friction() {
         let nominal = ReactionParams { bias_force: 0.6, ..ReactionParams::thesis(18.9) };
         for true_mu in [0.09, 0.15, 0.21] {
-            let o = PushObservation { velocity: 3000.0 / 60e3, travel: 2e-3, decel: 2.0, peak_force: None, free_slide: None };
+            let o = PushObservation { velocity: 3000.0 / 60e3, travel: 2e-3, decel: 2.0, peak_force: None, free_slide: None, table_rate: 0.0, offset: 10e-3 };
             let (f, d) = model(&nominal, true_mu, &o).unwrap();
             let e = estimate_push(&nominal, &PushObservation { peak_force: Some(f), free_slide: Some(d), ..o }).unwrap().unwrap();
             assert!((e.mu_static - true_mu).abs() < 0.05 * true_mu, "mu {true_mu}: {e:?}");
@@ -189,7 +274,7 @@ mod tests {
     #[test]
     fn nothing_measured_is_no_estimate() {
         let nominal = ReactionParams::thesis(0.77);
-        let o = PushObservation { velocity: 0.02, travel: 1e-3, decel: 2.0, peak_force: None, free_slide: None };
+        let o = PushObservation { velocity: 0.02, travel: 1e-3, decel: 2.0, peak_force: None, free_slide: None, table_rate: 0.0, offset: 1e-3 };
         assert_eq!(estimate_push(&nominal, &o).unwrap(), None);
         let bad = PushObservation { peak_force: Some(f64::NAN), ..o };
         assert!(estimate_push(&nominal, &bad).is_err());
@@ -213,5 +298,19 @@ mod tests {
         let mono = [4.0, 3.5, 3.0, 2.5, 2.0, 1.5, 1.0, 0.5];
         let (m, s) = invert(&mu, &mono, 2.25, 0.15).unwrap();
         assert!((m - 0.13).abs() < 1e-12 && s < 0.0);
+    }
+
+    /// The 2-D flight on a barely turning table gives back the 1-D slide it was launched for
+    /// (launch-speed inversion and integrator agree); at 60 rpm the Coriolis turn of a 2 mm
+    /// slide through the axis shortens the straight-line move.
+    #[test]
+    fn turning_table_flight() {
+        let p = ReactionParams { bias_force: 0.686, ..ReactionParams::thesis(18.9) };
+        let o = PushObservation { velocity: 0.05, travel: 5e-3, decel: 2.56, peak_force: None, free_slide: None, table_rate: 1e-6, offset: 5e-3 };
+        let d = turning_table_slide(&p, 2e-3, &o);
+        assert!((d - 2e-3).abs() < 2e-6, "{d}");
+        assert_eq!(turning_table_slide(&p, 2e-3, &PushObservation { table_rate: 0.0, ..o }), 2e-3);
+        let fast = turning_table_slide(&p, 2e-3, &PushObservation { table_rate: 6.28, ..o });
+        assert!(fast < 2e-3 && fast > 1e-3, "{fast}");
     }
 }
