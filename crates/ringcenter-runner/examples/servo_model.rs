@@ -2,7 +2,7 @@
 //! planner's reaction model on the rigid or the servo-compliant pusher (issue 5 item 1,
 //! docs/planning.md): `servo_model SEED [CYCLES]`; SERVO=1 gives the planner's model the
 //! station's slide loop, SERVO=0 takes it away, unset keeps `CycleConfig::new`'s choice;
-//! BANDSTOP=1 turns the heavy parts' shaping on (its `auto` band from the same model);
+//! EST=1 turns live friction estimation on; BANDSTOP=1 turns the heavy parts' shaping on (its `auto` band from the same model);
 //! SLIDE_LOOP=0 takes the slide loop out of the models built from `CycleConfig::slide_loop`
 //! (the friction estimate's); PARTS=thesis-part-4 restricts the batch.
 use ringcenter_core::planning::servo_slide::ServoSlide;
@@ -31,6 +31,9 @@ fn main() {
             if flag("SLIDE_LOOP") == Some(false) {
                 c.slide_loop = None;
             }
+            if let Some(e) = flag("EST") {
+                c.friction_estimation = e;
+            }
             if let Some(b) = flag("BANDSTOP") {
                 c.bandstop = b;
             }
@@ -40,7 +43,14 @@ fn main() {
     let spec = BatchSpec { station, parts, cycles, seed, offset_min: 1e-3, offset_max: 20e-3 };
     let t0 = std::time::Instant::now();
     let rows = run_batch(&spec, &|| {}).unwrap();
-    println!("seed {seed}, SERVO {:?}, SLIDE_LOOP {:?}, BANDSTOP {:?}, {:.1} s wall", flag("SERVO"), flag("SLIDE_LOOP"), flag("BANDSTOP"), t0.elapsed().as_secs_f64());
+    println!(
+        "seed {seed}, SERVO {:?}, SLIDE_LOOP {:?}, EST {:?}, BANDSTOP {:?}, {:.1} s wall",
+        flag("SERVO"),
+        flag("SLIDE_LOOP"),
+        flag("EST"),
+        flag("BANDSTOP"),
+        t0.elapsed().as_secs_f64()
+    );
     println!("| part | centred | time mean / median / p95 / max (s) | pushes | overshoots / cycle | angular error < 1 mm / all (deg) | faults |");
     for r in rows {
         let t = r.cycle_time_s;

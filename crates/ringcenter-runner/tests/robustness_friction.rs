@@ -1,8 +1,10 @@
 //! Robustness to the true friction (issue 5): the controller keeps its nominal mu_s 0.15 while
 //! the twin's part has its preset friction scaled by 0.6 or 1.4 (mu_k with it). With live
 //! friction estimation every cycle should centre and need fewer pushes than without it.
-//! Measured on 6-cycle batches (`examples/robust.rs`, seed 5), only part 4 at 0.6 meets that;
-//! the other bands are kept ignored here with their figures (docs/cycle.md, issue 5 section).
+//! Measured on 6-cycle batches (`examples/robust.rs`, seed 5: the same cycles), with the
+//! estimate inverting the nominal model on the slide's servo loop and the turning table
+//! (docs/planning.md, "Live friction estimation in the cycle"), only part 4 at 0.6 meets that;
+//! the other bands are kept ignored here with their figures.
 
 use ringcenter_presets::{load_part, load_station, PartPreset};
 use ringcenter_runner::run::{random_offset, run_cycle, RunSpec};
@@ -35,22 +37,25 @@ fn gate(part: &str, factor: f64, n: u64) {
     assert!(on.1 < off.1, "{part} mu x{factor}: fewer pushes with estimation");
 }
 
-/// 3 cycles here (off 0/3, 36.3 pushes; on 3/3, 8.0); the 6-cycle batch: off 0/6 centred
-/// (timeouts, 36.5 pushes), on 6/6 with 7.0 pushes.
+/// 3 cycles here (off 0/3, 36.3 pushes; on 3/3, 11.7); the 6-cycle batch: off 0/6 centred
+/// (timeouts, 36.5 pushes), on 6/6 with 11.3 pushes (estimates -14.5% median).
 #[test]
 fn heavy_part_friction_40_percent_low() {
     gate("thesis-part-4", 0.6, 3);
 }
 
-/// Not met: 3/6 centred either way, 12.2 pushes off and 18.3 on (the estimate runs 45% low:
-/// the planner's model lacks the slide's compliance, docs/shaping.md).
+/// Not met: 2/6 centred either way, 21.8 pushes either way. The estimate is close (-6.8%
+/// median) but the four failures are endgame timeouts 2-34 um from the axis: the quantum
+/// pushes and the smallest move are sized from the nominal friction (`CycleConfig::new`),
+/// which the estimate does not reach.
 #[test]
 #[ignore]
 fn heavy_part_friction_40_percent_high() {
     gate("thesis-part-4", 1.4, 6);
 }
 
-/// Not met: 6/6 centred either way, but 6.17 pushes off and 6.67 on.
+/// Not met: 6/6 centred either way, but 6.17 pushes off and 7.83 on (estimates -2.2% median:
+/// the cycle's other rules do better on this part with the nominal belief).
 #[test]
 #[ignore]
 fn light_part_friction_40_percent_high() {
@@ -59,7 +64,7 @@ fn light_part_friction_40_percent_high() {
 
 /// Not met: 0/6 either way. At mu_k 0.068 the probe's 0.69 N gauging force (collapsed at the
 /// pusher face) exceeds the part's 0.51 N kinetic friction, and the planner's model, with that
-/// force held constant, never lets the part stop: its estimate floors at 0.133.
+/// force held constant, never lets the part stop: its estimate floors at 0.133 (+48%).
 #[test]
 #[ignore]
 fn light_part_friction_40_percent_low() {

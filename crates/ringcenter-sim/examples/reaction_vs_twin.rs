@@ -9,7 +9,7 @@
 
 use ringcenter_core::planning::compensation::landing_position;
 use ringcenter_core::planning::push_friction::{estimate_push, PushObservation};
-use ringcenter_core::planning::reaction::{mm_per_min, simulate, ConstantVelocity, ReactionParams, TableConfig};
+use ringcenter_core::planning::reaction::{mm_per_min, simulate, ConstantVelocity, ReactionParams, ReactionTable, TableConfig};
 use ringcenter_core::planning::servo_slide::ServoSlide;
 use ringcenter_presets::{load_part, load_station, PartPreset};
 use ringcenter_sim::push::{run_push, PushSpec};
@@ -68,6 +68,8 @@ fn main() {
             hz(c.force_frequency)
         );
     }
+    let res = |m: &ReactionParams| ReactionTable::build(m, &TableConfig::DEFAULT).unwrap().resonance().unwrap_or(f64::NAN);
+    println!("table resonance (median force frequency where contact is lost): rigid {:.1} Hz, servo {:.1} Hz", res(&rigid), res(&servo));
     // Finite pushes as the cycle makes them (touch at the plateau, travel past contact, stop
     // at the slide's acceleration): the part's move beyond the travel, twin against models.
     println!("finite pushes: v mm/min, travel mm | twin move - travel um | rigid | servo | mu from the slide: rigid, servo");

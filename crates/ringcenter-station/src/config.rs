@@ -127,6 +127,9 @@ pub struct CycleConfig {
     pub friction_min_move: f64,
     /// The running estimate is held within this factor of the nominal mu_s.
     pub friction_max_factor: f64,
+    /// A running estimate within this fraction of the nominal mu_s plans with the nominal
+    /// (the per-push estimates scatter by about that much on the twin, docs/planning.md).
+    pub friction_dead_band: f64,
     /// Wait after a push before collecting data again, s (the part may still slide).
     pub settle: f64,
     /// Contact force that counts as a collision, N.
@@ -272,6 +275,7 @@ impl CycleConfig {
             friction_from_force: false,
             friction_min_move: 300e-6,
             friction_max_factor: 2.0,
+            friction_dead_band: 0.15,
             reaction: ReactionParams {
                 mass: part.mass_kg,
                 mu_static: mu,

@@ -491,7 +491,10 @@ impl Cycle {
         let f = self.cfg.friction_max_factor;
         self.friction_sum.0 += est.mu_static;
         self.friction_sum.1 += 1;
-        let mu = (self.friction_sum.0 / self.friction_sum.1 as f64).clamp(nominal / f, nominal * f);
+        // The nominal counts as one estimate: a single push does not overrule it alone.
+        let mean = (nominal + self.friction_sum.0) / (1 + self.friction_sum.1) as f64;
+        // Within the per-push scatter of the nominal the estimate is no evidence against it.
+        let mu = if (mean / nominal - 1.0).abs() <= self.cfg.friction_dead_band { nominal } else { mean.clamp(nominal / f, nominal * f) };
         let ratio = self.cfg.reaction.mu_kinetic / nominal;
         if let Some(r) = &mut self.planner.reaction {
             r.mu_static = mu;
