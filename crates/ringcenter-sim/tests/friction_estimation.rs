@@ -96,7 +96,7 @@ fn friction_force_sensitivity_carries_over_to_the_twin() {
 /// The band, on the planner's model with the servo-compliant pusher (the station
 /// preset's 4 kg carriage and 50 Hz triple-pole loop at 5 kHz; the part's friction the only
 /// unknown). Measured (docs/shaping.md): combined +5.4% to +9.9% (worst 0.10 at 5000 mm/min);
-/// the free slide alone -4.9% to +0.1%, the force alone +17% to +25% (the twin's presliding
+/// the free slide alone -4.9% to +0.1%, the force alone +12% to +25% (the twin's presliding
 /// spring adds ~3.5 N to the impact peak the model lacks; with the twin's rigid stick-slip the
 /// two peaks agree within 0.4 N). The cycle estimates from the free slide alone, so it is held
 /// to the same band here.
