@@ -14,7 +14,6 @@ use ringcenter_core::planning::velocity::EnergyBalance;
 
 fn benches(c: &mut Criterion) {
     let p = ReactionParams::thesis(18.9);
-    let table = ReactionTable::build(&p, &TableConfig::DEFAULT).unwrap();
     let filter = bandstop(3, 5.0, 40.0, 1000.0).unwrap();
     let planner = Planner {
         energy: EnergyBalance { restitution: 0.85, mu_kinetic: p.mu_kinetic, part_mass: p.mass, slide_mass: None, max_velocity: 5.0 / 60.0 },
