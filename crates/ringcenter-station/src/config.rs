@@ -268,9 +268,9 @@ impl CycleConfig {
                 max_free_slide_fraction: 0.1,
                 ..CompensationConfig::ON
             },
-            // Off by default: on the twin the planner's model misjudges the free slide (it lacks
-            // the slide's compliance and the probe's falling force), and at the nominal friction
-            // the estimate costs pushes (docs/cycle.md, issue 5).
+            // Off by default (the lead's call): with the servo-compliant model, the turning
+            // table and the dead band it loses no cycle at nominal friction in the 4-part
+            // batches and rescues part 4 at -40%, but does nothing at +40% (docs/planning.md).
             friction_estimation: false,
             friction_from_force: false,
             friction_min_move: 300e-6,
