@@ -3,11 +3,12 @@
 //! friction estimation every cycle should centre and need fewer pushes than without it.
 //! Measured on 6-cycle batches (`examples/robust.rs`, seed 5: the same cycles), with the
 //! estimate inverting the nominal model on the slide's servo loop and the turning table
-//! (docs/planning.md, "Live friction estimation in the cycle"), only part 4 at 0.6 meets that;
-//! the other bands are kept ignored here with their figures.
+//! (docs/planning.md, "Live friction estimation in the cycle"): part 4 at 0.6 and part 1 at
+//! 1.4 meet that; the other bands are ignored below with their figures and reasons.
 
 use ringcenter_presets::{load_part, load_station, PartPreset};
 use ringcenter_runner::run::{random_offset, run_cycle, RunSpec};
+use ringcenter_station::events::Fault;
 use ringcenter_station::CycleConfig;
 
 /// (centred, mean pushes) over `n` seeded cycles.
@@ -37,36 +38,61 @@ fn gate(part: &str, factor: f64, n: u64) {
     assert!(on.1 < off.1, "{part} mu x{factor}: fewer pushes with estimation");
 }
 
-/// 3 cycles here (off 0/3, 36.3 pushes; on 3/3, 11.7); the 6-cycle batch: off 0/6 centred
-/// (timeouts, 36.5 pushes), on 6/6 with 11.3 pushes (estimates -14.5% median).
+/// 3 cycles here (off 0/3, 36.0 pushes; on 3/3, 10.0); the 6-cycle batch: off 0/6 centred
+/// (timeouts, 36.2 pushes), on 6/6 with 9.0 pushes (estimates -16.5% median).
 #[test]
 fn heavy_part_friction_40_percent_low() {
     gate("thesis-part-4", 0.6, 3);
 }
 
-/// Not met: 2/6 centred either way, 21.8 pushes either way. The estimate is close (-6.8%
-/// median) but the four failures are endgame timeouts 2-34 um from the axis: the quantum
-/// pushes and the smallest move are sized from the nominal friction (`CycleConfig::new`),
-/// which the estimate does not reach.
+/// Not met: off 5/6 centred with 13.3 pushes, on 5/6 with 13.0 (estimates -7.0% median, but
+/// the dead band and the nominal's weight keep the planner near nominal for most pushes).
+/// Without estimation the quantum push's learnt aim brought this from 3/6 to 5/6 (9/10 and
+/// 10/10 on seeds 6 and 7); the timeouts left end 1-3 um off, one quantum push from the centre.
 #[test]
 #[ignore]
 fn heavy_part_friction_40_percent_high() {
     gate("thesis-part-4", 1.4, 6);
 }
 
-/// Not met: 6/6 centred either way, but 6.17 pushes off and 7.83 on (estimates -2.2% median:
-/// the cycle's other rules do better on this part with the nominal belief).
+/// The 6-cycle batch: off 6/6 with 7.67 pushes (17.5 s median), on 6/6 with 6.33 (14.3 s);
+/// estimates -2.8% median (-9.0 / +2.9% at 10 / 90%).
 #[test]
-#[ignore]
 fn light_part_friction_40_percent_high() {
     gate("thesis-part-1", 1.4, 6);
 }
 
-/// Not met: 0/6 either way. At mu_k 0.068 the probe's 0.69 N gauging force (collapsed at the
-/// pusher face) exceeds the part's 0.51 N kinetic friction, and the planner's model, with that
-/// force held constant, never lets the part stop: its estimate floors at 0.133 (+48%).
+/// Not met, and not possible on this station: at mu_k 0.068 the part's kinetic friction
+/// (0.51 N) is below the probe's gauging force at the pusher face (0.69 N), so after every push
+/// the probe drives it on for millimetres (its static friction, 0.68 N, does not even hold it
+/// against the probe there). The thesis sizes the station by the same rule (ch. 3: 0.5 kg is the
+/// smallest part at mu_s 0.15 for the 0.7 N gauge). What the cycle does instead is tested below.
 #[test]
 #[ignore]
 fn light_part_friction_40_percent_low() {
     gate("thesis-part-1", 0.6, 6);
+}
+
+/// Outside the envelope the cycle stops with a fault that says why, at the first push that
+/// made the offset worse by a millimetre (after 1-16 pushes on seeds 5000-5005), instead of pushing on until the probe loses the part
+/// (before `Fault::PartRunsAway`, seeds 5000-5005 ended in probe_over_range after 7-10 pushes
+/// with the part 0.37-0.82 m away: pushed out past the largest offset at 60 rpm, it slid off).
+#[test]
+fn light_part_below_the_probe_force_faults_as_running_away() {
+    let station = load_station("thesis-prototype").unwrap();
+    let p = load_part("thesis-part-1").unwrap();
+    let truth = PartPreset { mu_static: p.mu_static * 0.6, mu_kinetic: p.mu_kinetic.map(|m| m * 0.6), ..p.clone() };
+    let config = CycleConfig::new(&station, &p);
+    for k in 0..3 {
+        let seed = 5000 + k;
+        let (offset, direction) = random_offset(seed, 1e-3, 20e-3);
+        let spec = RunSpec { station: station.clone(), part: p.clone(), true_part: Some(truth.clone()), config: config.clone(), seed, offset, direction, pacing: Default::default() };
+        let out = run_cycle(&spec).unwrap();
+        match &out.result.fault {
+            Some(Fault::PartRunsAway { detail }) => assert!(detail.contains("0.69 N"), "{detail}"),
+            other => panic!("seed {seed}: expected part_runs_away, got {other:?}"),
+        }
+        assert!(out.result.cycle_time < 30.0, "seed {seed}: the fault came only after {:.1} s", out.result.cycle_time);
+        assert!(out.final_offset_true() < 25e-3, "seed {seed}: part left {:.1} mm off", out.final_offset_true() * 1e3);
+    }
 }
