@@ -278,7 +278,7 @@ impl CycleConfig {
             },
             // Off by default (the lead's call): with the servo-compliant model, the turning
             // table and the dead band it loses no cycle at nominal friction in the 4-part
-            // batches and rescues part 4 at -40%, but does nothing at +40% (docs/planning.md).
+            // batches, rescues part 4 at -40% and saves part 1 pushes at +40% (docs/planning.md).
             friction_estimation: false,
             friction_from_force: false,
             friction_min_move: 300e-6,
