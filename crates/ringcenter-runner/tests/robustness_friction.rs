@@ -1,8 +1,10 @@
 //! Robustness to the true friction (issue 5): the controller keeps its nominal mu_s 0.15 while
 //! the twin's part has its preset friction scaled by 0.6 or 1.4 (mu_k with it). With live
 //! friction estimation every cycle should centre and need fewer pushes than without it.
-//! Measured on 6-cycle batches (`examples/robust.rs`, seed 5), part 4 at 0.6 meets that; the
-//! other bands are ignored below with their figures and reasons (docs/cycle.md, issue 5).
+//! Measured on 6-cycle batches (`examples/robust.rs`, seed 5: the same cycles), with the
+//! estimate inverting the nominal model on the slide's servo loop and the turning table
+//! (docs/planning.md, "Live friction estimation in the cycle"): part 4 at 0.6 and part 1 at
+//! 1.4 meet that; the other bands are ignored below with their figures and reasons.
 
 use ringcenter_presets::{load_part, load_station, PartPreset};
 use ringcenter_runner::run::{random_offset, run_cycle, RunSpec};
@@ -39,26 +41,26 @@ fn gate(part: &str, factor: f64, n: u64) {
     assert!(on.1 < off.1, "{part} mu x{factor}: fewer pushes with estimation");
 }
 
-/// 3 cycles here (off 0/3, 36.3 pushes; on 3/3, 8.0); the 6-cycle batch: off 0/6 centred
-/// (timeouts, 36.5 pushes), on 6/6 with 7.0 pushes.
+/// 3 cycles here (off 0/3, 36.0 pushes; on 3/3, 10.0); the 6-cycle batch: off 0/6 centred
+/// (timeouts, 36.2 pushes), on 6/6 with 9.0 pushes (estimates -16.5% median).
 #[test]
 fn heavy_part_friction_40_percent_low() {
     gate("thesis-part-4", 0.6, 3);
 }
 
-/// Not met: off 5/6 centred with 13.3 pushes, on 4/6 with 15.2: the live estimate runs about
-/// 60 % low here (the planner's model lacks the slide's compliance, docs/shaping.md). Without
-/// estimation the quantum push's learnt aim brought this from 3/6 to 5/6 (9/10 and 10/10 on
-/// seeds 6 and 7); the timeouts left end 1-3 um off, one quantum push from the centre.
+/// Not met: off 5/6 centred with 13.3 pushes, on 5/6 with 13.0 (estimates -7.0% median, but
+/// the dead band and the nominal's weight keep the planner near nominal for most pushes).
+/// Without estimation the quantum push's learnt aim brought this from 3/6 to 5/6 (9/10 and
+/// 10/10 on seeds 6 and 7); the timeouts left end 1-3 um off, one quantum push from the centre.
 #[test]
 #[ignore]
 fn heavy_part_friction_40_percent_high() {
     gate("thesis-part-4", 1.4, 6);
 }
 
-/// Not met: 6/6 centred either way, but 6.17 pushes off and 6.67 on.
+/// The 6-cycle batch: off 6/6 with 7.67 pushes (17.5 s median), on 6/6 with 6.33 (14.3 s);
+/// estimates -2.8% median (-9.0 / +2.9% at 10 / 90%).
 #[test]
-#[ignore]
 fn light_part_friction_40_percent_high() {
     gate("thesis-part-1", 1.4, 6);
 }

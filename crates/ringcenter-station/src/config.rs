@@ -9,6 +9,7 @@ use ringcenter_core::planning::adaptation::AdaptationConfig;
 use ringcenter_core::planning::compensation::CompensationConfig;
 use ringcenter_core::planning::push::MoveParams;
 use ringcenter_core::planning::reaction::ReactionParams;
+use ringcenter_core::planning::servo_slide::ServoSlide;
 use ringcenter_presets::{PartPreset, StationPreset};
 use std::f64::consts::TAU;
 
@@ -120,6 +121,11 @@ pub struct CycleConfig {
     pub bandstop_min_mass: f64,
     /// The planner's reaction model of the part (nominal values, not the truth).
     pub reaction: ReactionParams,
+    /// The slide's carriage and position loop as the station preset gives them (mass,
+    /// stiffness bandwidth, servo rate). The friction estimate's model pushes with this
+    /// compliant pusher; compensation keeps the rigid pusher of `reaction` (docs/planning.md,
+    /// "The servo-compliant pusher", has the batches behind that choice).
+    pub slide_loop: Option<ServoSlide>,
     pub compensation_config: CompensationConfig,
     /// Live friction estimation (thesis ch. 6): after each judged push, estimate mu_s from
     /// its peak force and free slide and plan the next pushes with it.
@@ -132,6 +138,9 @@ pub struct CycleConfig {
     pub friction_min_move: f64,
     /// The running estimate is held within this factor of the nominal mu_s.
     pub friction_max_factor: f64,
+    /// A running estimate within this fraction of the nominal mu_s plans with the nominal
+    /// (the per-push estimates scatter by about that much on the twin, docs/planning.md).
+    pub friction_dead_band: f64,
     /// Wait after a push before collecting data again, s (the part may still slide).
     pub settle: f64,
     /// Contact force that counts as a collision, N.
@@ -278,13 +287,14 @@ impl CycleConfig {
                 max_free_slide_fraction: 0.1,
                 ..CompensationConfig::ON
             },
-            // Off by default: on the twin the planner's model misjudges the free slide (it lacks
-            // the slide's compliance and the probe's falling force), and at the nominal friction
-            // the estimate costs pushes (docs/cycle.md, issue 5).
+            // Off by default (the lead's call): with the servo-compliant model, the turning
+            // table and the dead band it loses no cycle at nominal friction in the 4-part
+            // batches, rescues part 4 at -40% and saves part 1 pushes at +40% (docs/planning.md).
             friction_estimation: false,
             friction_from_force: false,
             friction_min_move: 300e-6,
             friction_max_factor: 2.0,
+            friction_dead_band: 0.15,
             reaction: ReactionParams {
                 mass: part.mass_kg,
                 mu_static: mu,
@@ -296,7 +306,9 @@ impl CycleConfig {
                 // The probe, collapsed to the pusher face, presses on the part with nearly its
                 // full gauging force while the part slides free after a push.
                 bias_force: station.probe.max_force_n * (1.0 - station.probe.face_extension_mm / station.probe.stroke_mm),
+                slide: None,
             },
+            slide_loop: ServoSlide::triple_pole(station.slide.moving_mass_kg, station.slide.stiffness_bandwidth_hz, station.slide.servo_rate_hz).ok(),
             settle: 0.2,
             collision_force: 2000.0,
             unplanned_contact_force: 20.0,
@@ -317,6 +329,11 @@ impl CycleConfig {
                 QuantumPush { velocity: 0.5e-3, travel: 40e-6, initial: 3.0 * jump }
             }),
         }
+    }
+
+    /// The model the friction estimate inverts: the nominal part on the slide's loop.
+    pub fn estimation_model(&self) -> ReactionParams {
+        ReactionParams { slide: self.slide_loop, ..self.reaction }
     }
 
     pub fn servo_period(&self) -> f64 {

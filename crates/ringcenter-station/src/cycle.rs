@@ -491,6 +491,8 @@ impl Cycle {
             decel: p.plan.push.accel,
             peak_force: self.cfg.friction_from_force.then_some(p.peak_force),
             free_slide: None,
+            table_rate: self.spindle_speed,
+            offset: p.before.offset,
         };
         Some((p.number, obs))
     }
@@ -499,12 +501,15 @@ impl Cycle {
     fn learn_friction(&mut self, t: f64, number: usize, mut obs: PushObservation, moved: f64) {
         let free_slide = moved - obs.travel;
         obs.free_slide = Some(free_slide);
-        let Ok(Some(est)) = estimate_push(&self.cfg.reaction, &obs) else { return };
+        let Ok(Some(est)) = estimate_push(&self.cfg.estimation_model(), &obs) else { return };
         let nominal = self.cfg.reaction.mu_static;
         let f = self.cfg.friction_max_factor;
         self.friction_sum.0 += est.mu_static;
         self.friction_sum.1 += 1;
-        let mu = (self.friction_sum.0 / self.friction_sum.1 as f64).clamp(nominal / f, nominal * f);
+        // The nominal counts as one estimate: a single push does not overrule it alone.
+        let mean = (nominal + self.friction_sum.0) / (1 + self.friction_sum.1) as f64;
+        // Within the per-push scatter of the nominal the estimate is no evidence against it.
+        let mu = if (mean / nominal - 1.0).abs() <= self.cfg.friction_dead_band { nominal } else { mean.clamp(nominal / f, nominal * f) };
         let ratio = self.cfg.reaction.mu_kinetic / nominal;
         if let Some(r) = &mut self.planner.reaction {
             r.mu_static = mu;
