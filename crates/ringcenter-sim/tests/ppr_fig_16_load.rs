@@ -8,12 +8,15 @@ use ringcenter_sim::ballscrew::{run_step, BallScrewParams, Controller};
 
 #[test]
 fn unchanged_ppr_meets_its_bands_with_a_20_kgw_load() {
-    // Bands as for Fig 14 (the paper: the loaded table "performs the same").
+    // Bands as for Fig 14 (the paper: the loaded table "performs the same"), on the same ten
+    // spreads of the breakaway levels along the travel.
     let p = BallScrewParams::paper(20.0).unwrap();
-    for s in PAPER_STEPS {
-        let m = run_step(&p, &Controller::Ppr(PprParams::PAPER), s, 2.0, 1, None).unwrap().metrics;
-        assert!(m.settling_time.is_some_and(|t| t < 0.5), "step {s}: settling {:?}", m.settling_time);
-        assert!(m.overshoot <= 1e-6, "step {s}: overshoot {} um", m.overshoot * 1e6);
-        assert!(m.final_error.abs() <= 1e-6, "step {s}: final error {} um", m.final_error * 1e6);
+    for seed in 1..=10 {
+        for s in PAPER_STEPS {
+            let m = run_step(&p, &Controller::Ppr(PprParams::PAPER), s, 2.0, seed, None).unwrap().metrics;
+            assert!(m.settling_time.is_some_and(|t| t < 0.5), "seed {seed}, step {s}: settling {:?}", m.settling_time);
+            assert!(m.overshoot <= 1e-6, "seed {seed}, step {s}: overshoot {} um", m.overshoot * 1e6);
+            assert!(m.final_error.abs() <= 1e-6, "seed {seed}, step {s}: final error {} um", m.final_error * 1e6);
+        }
     }
 }

@@ -19,7 +19,7 @@ fn pulse(p: &BallScrewParams, start: f64, level: f64, width: usize, seed: u64) -
 }
 
 #[test]
-#[ignore = "fails: forward 39.0-44.1 um (1.13:1), backward 30.1-33.4 um (1.11:1) against Fig 9's 8-20 um (2.5:1): Table 1's 10 ms time constant makes the distance grow linearly with the pulse and barely depend on the friction levels; docs/pointing.md"]
+#[ignore = "fails: forward 37.9-42.8 um (1.13:1), backward 29.1-32.1 um (1.10:1) against Fig 9's 8-20 um (2.5:1): Table 1's 10 ms time constant makes the distance grow linearly with the pulse and barely depend on the friction levels; docs/pointing.md"]
 fn identical_pulses_at_different_places_move_the_table_by_different_amounts() {
     // Fig 9: four identical pulses (0.1 V, 20 ms = 5 samples) at four places moved the table
     // between about 8 and 20 um: a spread of 2.5 to 1. Band: the largest of eight places

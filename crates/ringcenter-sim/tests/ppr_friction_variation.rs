@@ -18,13 +18,19 @@ fn scaled_from(mut p: BallScrewParams, k: f64) -> BallScrewParams {
     p
 }
 
-/// Every step settles within 1 um and stays there to the end of a 3 s run (no limit cycle).
+/// Every step settles within 1 um and stays there to the end of a 3 s run (no limit cycle),
+/// on seeds 1 to 10 (the spread along the travel and the sensor noise).
 fn settles_on_every_step(p: &BallScrewParams) {
-    for s in PAPER_STEPS {
-        let m = run_step(p, &Controller::Ppr(PprParams::PAPER), s, 3.0, 1, None).unwrap().metrics;
-        assert!(m.settling_time.is_some(), "step {s}: never settles, final error {} um", m.final_error * 1e6);
-        assert!(m.final_error.abs() <= 1e-6, "step {s}: final error {} um", m.final_error * 1e6);
+    let mut misses = Vec::new();
+    for seed in 1..=10 {
+        for s in PAPER_STEPS {
+            let m = run_step(p, &Controller::Ppr(PprParams::PAPER), s, 3.0, seed, None).unwrap().metrics;
+            if m.settling_time.is_none() || m.final_error.abs() > 1e-6 {
+                misses.push(format!("seed {seed}, step {} mm: settling {:?}, final error {:.2} um", s * 1e3, m.settling_time, m.final_error * 1e6));
+            }
+        }
     }
+    assert!(misses.is_empty(), "{} of 60 steps miss: {misses:#?}", misses.len());
 }
 
 #[test]
@@ -41,7 +47,7 @@ fn settles_without_limit_cycling_with_the_friction_levels_raised_by_half_everywh
 }
 
 #[test]
-#[ignore = "fails by construction: x 1.5 on top of the +-25 % spread puts the local backward breakaway command up to 1.5 x 1.25 x 64 mV = 120 mV, above what region I commands (u_p + K_p e = 0.1 V + 11 mV); -0.05 mm stalls 11.1 um short where the local u_s is 0.110 V; the paper's law has a fixed pulse level (a variable one is its future work, sec. 5); docs/pointing.md"]
+#[ignore = "fails on 4 of 60 steps (seeds 1-10): -0.05 mm on seeds 1, 4, 9 and -0.1 mm on seed 2 are still 1.2-4.3 um short at 3 s; x 1.5 on top of the +-25 % spread puts the local backward breakaway command up to 1.5 x 1.25 x 64 mV = 120 mV, above what region I commands (u_p + K_p e = 0.1 V + a few mV), so pulses cannot break the contact away and the table only ratchets on by partly plastic presliding; the paper's pulse level is fixed (a variable one is its future work, sec. 5); docs/pointing.md"]
 fn settles_without_limit_cycling_with_the_friction_levels_raised_by_half() {
     settles_on_every_step(&scaled(1.5));
 }
