@@ -50,6 +50,9 @@ fn main() {
         }
         let (mut pass, mut total, mut never) = (0, 0, 0);
         let mut worst: f64 = 0.0;
+        // Settling range forward and backward, largest overshoot and final error, um.
+        let mut range = [(f64::MAX, 0.0f64); 2];
+        let (mut overshoot, mut final_error): (f64, f64) = (0.0, 0.0);
         for seed in first..=last {
             for s in PAPER_STEPS {
                 let m = run_step(&p, &Controller::Ppr(PprParams::PAPER), s, 2.0, seed, None).unwrap().metrics;
@@ -60,7 +63,11 @@ fn main() {
                 }
                 if let Some(t) = m.settling_time {
                     worst = worst.max(t);
+                    let r = &mut range[usize::from(s < 0.0)];
+                    *r = (r.0.min(t), r.1.max(t));
                 }
+                overshoot = overshoot.max(m.overshoot * 1e6);
+                final_error = final_error.max(m.final_error.abs() * 1e6);
                 if ok {
                     pass += 1;
                 } else {
@@ -75,5 +82,9 @@ fn main() {
             }
         }
         println!("load {load} kg, seeds {first}-{last}: {pass} of {total} steps meet the bands; {never} never settle; slowest settling {worst:.3} s");
+        println!(
+            "  settling forward {:.3}-{:.3} s, backward {:.3}-{:.3} s; largest overshoot {overshoot:.2} um, largest |final error| {final_error:.2} um",
+            range[0].0, range[0].1, range[1].0, range[1].1
+        );
     }
 }

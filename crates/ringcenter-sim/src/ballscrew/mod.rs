@@ -2,9 +2,10 @@
 //! SEED-NOTES sections 8 and 9), and closed-loop pointing runs on it.
 //!
 //! - [`params`]: the plant in SI from an axis preset, with the paper's load rule.
-//! - [`plant`]: DC motor with amplifier (and armature inductance), direction-dependent
-//!   viscous damping, elasto-plastic presliding friction with breakaway spread along the
-//!   travel, integrated by fixed-step RK4 between controller samples.
+//! - [`plant`]: DC motor with amplifier (armature inductance optional; the preset neglects it,
+//!   as eq. 1 does), direction-dependent viscous damping, elasto-plastic presliding friction
+//!   with breakaway spread along the travel, integrated by fixed-step RK4 between controller
+//!   samples.
 //! - [`sensors`]: the 2 mm inductive displacement sensor and the 4000-count motor encoder.
 //! - [`pointing`]: step responses under a sampled law, with the paper's figures of merit.
 //! - [`tune`]: the paper's 80-candidate PID search.

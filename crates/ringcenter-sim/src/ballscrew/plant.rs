@@ -5,10 +5,17 @@
 //! controller sample (zero-order hold) and cut at the amplifier's saturation:
 //!   L di/dt = K_A u - R i - K_B omega            (i = (K_A u - K_B omega) / R when L = 0)
 //!   J domega/dt = K_T i - D(sign omega) omega - T_f
+//! The preset takes L = 0, the paper's eq. 1, with which Table 1's J and D were identified:
+//! with L = 1.1 mH on top, a pulse's current outlasts it by 2 ms, the table stops while the
+//! contact still carries that torque, and the contact springs the table back as it decays
+//! (the backward limit cycles of ppr4; docs/pointing.md, ppr5).
 //! Friction has explicit modes, as the planar twin's part on its table (`crate::plant`):
 //! - stuck (presliding): T_f = sigma_0 z + sigma_1 dz/dt with the elasto-plastic rate taken
 //!   against the static level (core `ElastoPlastic::presliding_rate`), so the contact holds
 //!   up to T_s in full however fast or slowly it is loaded, and a held load does not creep;
+//!   elastic while it transmits under 0.4 T_s (preset; Dupont's z_ba < T_c / sigma_0), partly
+//!   plastic above, so a pulse that does not break the contact away still leaves some of its
+//!   presliding travel instead of springing all of it back;
 //! - breakaway when the transmitted torque sigma_0 |z| + sigma_1 |omega| reaches T_s;
 //! - sliding: Fig 1's levels with a Stribeck fall between them,
 //!   T_f = sign(omega) [T_c + (T_s - T_c) exp(-(omega / omega_s)^2)] (viscous D apart), the
