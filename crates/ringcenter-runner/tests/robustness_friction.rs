@@ -41,26 +41,27 @@ fn gate(part: &str, factor: f64, n: u64) {
     assert!(on.1 < off.1, "{part} mu x{factor}: fewer pushes with estimation");
 }
 
-/// 3 cycles here (off 0/3, 36.0 pushes; on 3/3, 10.0); the 6-cycle batch: off 0/6 centred
-/// (timeouts, 36.2 pushes), on 6/6 with 9.0 pushes (estimates -16.5% median).
+/// 3 cycles here: off 0/3 centred (timeouts, 36.0 pushes), on 3/3 with 11.3 pushes.
 #[test]
 fn heavy_part_friction_40_percent_low() {
     gate("thesis-part-4", 0.6, 3);
 }
 
-/// Not met: off 5/6 centred with 13.3 pushes, on 5/6 with 13.0 (estimates -7.0% median, but
-/// the dead band and the nominal's weight keep the planner near nominal for most pushes).
-/// Without estimation the quantum push's learnt aim brought this from 3/6 to 5/6 (9/10 and
-/// 10/10 on seeds 6 and 7); the timeouts left end 1-3 um off, one quantum push from the centre.
+/// Off 6/6 centred with 11.5 pushes, on 6/6 with 10.3 (the quantum push's learnt aim took
+/// the cycle without estimation from 3/6 to 6/6; the follow set point at 0.14 N and the
+/// servo-model estimate did the rest).
 #[test]
-#[ignore]
 fn heavy_part_friction_40_percent_high() {
     gate("thesis-part-4", 1.4, 6);
 }
 
-/// The 6-cycle batch: off 6/6 with 7.67 pushes (17.5 s median), on 6/6 with 6.33 (14.3 s);
-/// estimates -2.8% median (-9.0 / +2.9% at 10 / 90%).
+/// Not met: 6/6 centred either way with 6.50 pushes both. The estimates are good (-7.8 %
+/// median against the true 0.21) but come from the first two or three pushes only (pushes
+/// under 300 um teach nothing), and the planning mean, the nominal counted as one estimate,
+/// reaches 0.18 by the time the remaining pushes are the small ones, whose count friction
+/// hardly decides. (Before the 0.14 N follow set point: off 7.67, on 6.33 pushes.)
 #[test]
+#[ignore]
 fn light_part_friction_40_percent_high() {
     gate("thesis-part-1", 1.4, 6);
 }

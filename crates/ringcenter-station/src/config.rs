@@ -115,8 +115,9 @@ pub struct CycleConfig {
     /// reaction model predicts (width ratio 4), starting at the part, the filter's lag in the
     /// lead angle. Played plain: quantum pushes (one breakaway jump, nothing to smooth), pushes
     /// slower than the model's contact loss (no resonance to take out) and profiles the slide
-    /// cannot follow. On by default (`--no-bandstop` turns it off): on part 4 it cuts overshoots
-    /// and the median cycle time (docs/cycle.md).
+    /// cannot follow. Off by default (`--bandstop` turns it on): on part 4 it cuts overshoots
+    /// by a third and the median by 1-3 s, but 4 of 200 cycles then time out in the quantum
+    /// endgame where none does without it (docs/cycle.md), and every cycle centred comes first.
     pub bandstop: bool,
     pub bandstop_min_mass: f64,
     /// The planner's reaction model of the part (nominal values, not the truth).
@@ -128,7 +129,9 @@ pub struct CycleConfig {
     pub slide_loop: Option<ServoSlide>,
     pub compensation_config: CompensationConfig,
     /// Live friction estimation (thesis ch. 6): after each judged push, estimate mu_s from
-    /// its peak force and free slide and plan the next pushes with it.
+    /// its peak force and free slide and plan the next pushes with it. On by default
+    /// (`--no-friction-estimation`): at nominal friction it changes no light part's cycle and
+    /// loses none of part 4's; 40 % below nominal it is what centres part 4 (docs/cycle.md).
     pub friction_estimation: bool,
     /// Use the sampled peak force in the estimate (the free slide is always used). The peak
     /// of a fast push is an impact a few ms long: a 100 Hz servo samples it at random.
@@ -277,7 +280,7 @@ impl CycleConfig {
             adaptation: true,
             adaptation_config: AdaptationConfig { max_abs: 200e-6, learn_below: 300e-6, max_step_fraction: 0.5, ..AdaptationConfig::THESIS },
             compensation: true,
-            bandstop: true,
+            bandstop: false,
             bandstop_min_mass: 15.0,
             compensation_config: CompensationConfig {
                 // Past first contact the pusher must compress the contact and the presliding
@@ -290,7 +293,7 @@ impl CycleConfig {
             // Off by default (the lead's call): with the servo-compliant model, the turning
             // table and the dead band it loses no cycle at nominal friction in the 4-part
             // batches, rescues part 4 at -40% and saves part 1 pushes at +40% (docs/planning.md).
-            friction_estimation: false,
+            friction_estimation: true,
             friction_from_force: false,
             friction_min_move: 300e-6,
             friction_max_factor: 2.0,

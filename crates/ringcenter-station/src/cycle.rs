@@ -651,7 +651,7 @@ impl Cycle {
                     e.offset * 1e3,
                     if self.thrown_across >= 3 { format!(", the {} push in a row to throw it across the centre", ordinal(self.thrown_across)) } else { String::new() },
                     self.cfg.mu_static,
-                    if self.cfg.friction_estimation { "" } else { " (--friction-estimation learns it from the pushes)" },
+                    if self.cfg.friction_estimation { "" } else { " (live friction estimation, off here, learns it from the pushes)" },
                     probe / mg,
                     if self.cfg.compensation { "" } else { "; free-slide compensation is off" }
                 );
@@ -758,7 +758,11 @@ impl Cycle {
         // offset is a quantum already.
         let quantum_beta = match (self.cfg.quantum, self.quantum) {
             (Some(_), Some((q, _))) if e.offset < 2.0 * q - self.cfg.tolerance => {
-                let beta = if (e.offset - q).abs() < 0.8 * self.cfg.tolerance { 0.0 } else { (e.offset / (2.0 * q)).clamp(-1.0, 1.0).acos() };
+                // Straight at the centre when the offset is a quantum to within the quantum's
+                // own scatter (about a tenth of it): aimed off, a push from there lands about
+                // a quantum off again, and the cycle can circle at one quantum for minutes.
+                let straight = (e.offset - q).abs() < (0.8 * self.cfg.tolerance).max(0.1 * q);
+                let beta = if straight { 0.0 } else { (e.offset / (2.0 * q)).clamp(-1.0, 1.0).acos() };
                 let (sum, n) = self.quantum_aim;
                 Some(if n > 0 { beta - sum / n as f64 } else { beta })
             }

@@ -22,22 +22,22 @@ pub struct CycleFlags {
     /// Turn off the discrete adaptation of the push (thesis eq. 6.16-6.18).
     #[arg(long)]
     pub no_adaptation: bool,
-    /// Turn off stiction-resonance shaping. By default heavy parts' (15 kg and up) controlled
-    /// moves are streamed through a 3rd-order Butterworth bandstop around the stiction
-    /// resonance the planner predicts, starting at the part, the filter's lag added to the lead
-    /// angle (thesis ch. 5); one-quantum pushes and pushes too slow for the part to leave the
-    /// pusher are always played plain.
+    /// Turn on stiction-resonance shaping: heavy parts' (15 kg and up) controlled moves are
+    /// streamed through a 3rd-order Butterworth bandstop around the stiction resonance the
+    /// planner predicts, starting at the part, the filter's lag added to the lead angle (thesis
+    /// ch. 5); one-quantum pushes and pushes too slow for the part to leave the pusher stay
+    /// plain. Off by default: on part 4 it cuts overshoots by a third and the median by 1-3 s,
+    /// but 2 % of its cycles then time out in the endgame (docs/cycle.md).
     #[arg(long)]
-    pub no_bandstop: bool,
+    pub bandstop: bool,
     /// Turn off free-sliding compensation (thesis ch. 5).
     #[arg(long)]
     pub no_free_slide_compensation: bool,
-    /// Turn on live friction estimation: plan each push with the running estimate of mu_s
-    /// from the pushes before it (their free slide against the planner's model) instead of
-    /// the nominal 0.15 (thesis ch. 6). Off by default: it helps only when the true friction
-    /// is far below nominal on a heavy part (docs/cycle.md).
+    /// Turn off live friction estimation. By default each push is planned with the running
+    /// estimate of mu_s from the pushes before it (their free slide against the planner's
+    /// model of the part on the servo slide) instead of the nominal 0.15 (thesis ch. 6).
     #[arg(long)]
-    pub friction_estimation: bool,
+    pub no_friction_estimation: bool,
     /// Use the sampled peak force in the friction estimate besides the free slide. A fast
     /// push's peak is an impact a few ms long that a 100 Hz servo samples at random; consider
     /// --servo-rate-hz 1000 with it.
@@ -71,8 +71,8 @@ impl CycleFlags {
         }
         c.adaptation = !self.no_adaptation;
         c.compensation = !self.no_free_slide_compensation;
-        c.bandstop = !self.no_bandstop;
-        c.friction_estimation = self.friction_estimation;
+        c.bandstop = self.bandstop;
+        c.friction_estimation = !self.no_friction_estimation;
         c.friction_from_force = self.friction_from_force;
         if let Some(v) = self.fixed_velocity_mm_per_min {
             let vmax = station.slide.max_velocity_mm_per_s * 60.0;
