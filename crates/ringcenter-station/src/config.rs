@@ -61,12 +61,14 @@ pub struct CycleConfig {
     /// Largest offset a loaded part may have, m: sets the approach clearance.
     pub max_offset: f64,
     /// A push that leaves the part this much further off centre than it found it, or the
-    /// third push in a row to throw it this far past the centre, faults the cycle
+    /// third push in a row to throw it this far past the centre (for parts whose nominal
+    /// kinetic friction is within twice the probe's force at the pusher face), faults the cycle
     /// (`Fault::PartRunsAway`), m. Over 40 seeded cycles of each thesis part, at nominal
     /// friction and 40 % above it, no push grew the offset by more than 40 um and none threw
     /// the part a millimetre across twice in a row; with friction 40 % low a light part whose
     /// kinetic friction is below the probe's force at the pusher face lands 5-7 mm across on
-    /// every push, and an unestimated heavy part 2-7 mm across up to 11 times running.
+    /// every push; a heavy part 40 % low is thrown 2-7 mm across up to 11 times running too, but
+    /// by pushes planned on the nominal friction, which the live estimate corrects.
     pub runaway_growth: f64,
     /// Plunger extension at the pusher face as the controller believes it, m (calibration;
     /// `--following-gap-error-um` mis-calibrates it for the adaptation experiment).

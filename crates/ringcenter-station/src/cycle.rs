@@ -638,11 +638,16 @@ impl Cycle {
             // A part its friction cannot stop against the probe's force either runs further
             // off than it was, or, pushed again and again, lands the same millimetres past
             // the centre whatever the push asked.
+            // The second sign is only credible where the probe can drive the part at all:
+            // its nominal kinetic friction within a factor two of the probe's force. A heavy
+            // part thrown across by pushes planned on a far too high friction is the live
+            // estimate's to correct (part 4 at 0.6x friction recovers).
+            let probe = self.cfg.reaction.bias_force;
+            let mg = self.cfg.part_mass * ringcenter_core::planning::G;
+            let probe_can_drive = self.cfg.mu_kinetic * mg < 2.0 * probe;
             let across = e.cx() * before.cx() + e.cy() * before.cy() < 0.0 && e.offset > self.cfg.runaway_growth;
-            self.thrown_across = if across { self.thrown_across + 1 } else { 0 };
+            self.thrown_across = if across && probe_can_drive { self.thrown_across + 1 } else { 0 };
             if e.offset > before.offset + self.cfg.runaway_growth || self.thrown_across >= 3 {
-                let probe = self.cfg.reaction.bias_force;
-                let mg = self.cfg.part_mass * ringcenter_core::planning::G;
                 let detail = format!(
                     "push {number} found the part {:.3} mm off centre and left it {:.3} mm off{}: it slides on far \
                      beyond the plan; its friction may be far below the planner's mu_s {:.3}{}, or too low to stop it \
