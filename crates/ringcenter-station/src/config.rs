@@ -292,9 +292,9 @@ impl CycleConfig {
                 max_free_slide_fraction: 0.1,
                 ..CompensationConfig::ON
             },
-            // Off by default (the lead's call): with the servo-compliant model, the turning
-            // table and the dead band it loses no cycle at nominal friction in the 4-part
-            // batches, rescues part 4 at -40% and saves part 1 pushes at +40% (docs/planning.md).
+            // With the servo-compliant model, the turning table and the dead band it loses no
+            // cycle at nominal friction in the 4-part batches and rescues part 4 at -40 %
+            // (docs/planning.md, docs/cycle.md).
             friction_estimation: true,
             friction_from_force: false,
             friction_min_move: 300e-6,
