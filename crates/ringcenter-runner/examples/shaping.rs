@@ -56,13 +56,13 @@ fn main() {
         .map(|k| {
             let s = spec(pi, bs, k, on);
             let o = run_cycle(&s).unwrap();
-            (k, s.offset, o.result.centered && o.final_offset_true() <= 2.5e-6, o.result.cycle_time, o.result.pushes, o.overshoots(), o.result.fault.as_ref().map(|f| f.name().to_string()), o.final_offset_true())
+            (k, s.offset, o.result.centered && o.final_offset_true() <= 2.5e-6, o.result.cycle_time, o.result.pushes, o.overshoots(), o.result.fault.as_ref().map(|f| f.name().to_string()), o.final_offset_true(), o.result.final_offset_estimated.unwrap_or(f64::NAN))
         })
         .collect();
     let mut times = vec![];
-    for (k, off, ok, t, p, ov, f, fin) in &rows {
+    for (k, off, ok, t, p, ov, f, fin, est) in &rows {
         times.push(*t);
-        println!("k{k:2} d0 {:6.2} mm ok {ok:5} t {t:6.2} pushes {p:2} over {ov} final {:.2} um {}", off * 1e3, fin * 1e6, f.clone().unwrap_or_default());
+        println!("k{k:2} d0 {:6.2} mm ok {ok:5} t {t:6.2} pushes {p:2} over {ov} final {:.2} um est {:.2} um {}", off * 1e3, fin * 1e6, est * 1e6, f.clone().unwrap_or_default());
     }
     times.sort_by(f64::total_cmp);
     println!("centred {}/{} median {:.2}", rows.iter().filter(|r| r.2).count(), n, times[n / 2 - 1] * 0.5 + times[n / 2] * 0.5);
@@ -96,6 +96,7 @@ fn detail(s: &RunSpec) {
             Event::SpindleSpeed { speed } => println!("{:6.2}    spindle {:.1} rpm", e.t, speed * 60.0 / std::f64::consts::TAU),
             Event::Model { estimate: m, valid, .. } if std::env::var("MODELS").is_ok() => println!("{:6.2}    model d {:.2} um span {:.0} deg valid {}", e.t, m.offset * 1e6, m.span.to_degrees(), valid),
             Event::Fault(f) => println!("{:6.2} fault {:?}", e.t, f),
+            Event::PushJudged { number, offset_after, angular_error, .. } => println!("{:6.2}    judged {number} after {:.1} um ang err {:.1} deg", e.t, offset_after * 1e6, angular_error.to_degrees()),
             Event::Centred { offset, .. } => println!("{:6.2} centred est {:.2} um", e.t, offset * 1e6),
             _ => {}
         }

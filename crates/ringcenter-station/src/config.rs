@@ -180,6 +180,16 @@ pub struct QuantumPush {
     pub travel: f64,
     /// First guess of the quantum, m, until one is seen.
     pub initial: f64,
+    /// A quantum push whose move is further than this fraction of the learnt quantum from it
+    /// was no clean one-quantum breakaway (a partial slip, or a second one): its direction
+    /// teaches the aim nothing. The plateau gives the quantum to +-5 % over its range of
+    /// travel and the judged moves scatter by 3-6 %, so 0.25 is 4 to 8 of those.
+    pub clean_within: f64,
+    /// A quantum push from an estimate less than this above the tolerance waits for a full
+    /// revolution's model, m: the push throws the part a quantum out and costs at least two
+    /// more pushes, while the half-turn model of a rough heavy part is off the truth by up to
+    /// about 0.9 um, so the part may well be centred already.
+    pub confirm_margin: f64,
 }
 
 /// Following and push gains of a part family (issue 5's gain schedule).
@@ -329,7 +339,7 @@ impl CycleConfig {
             quantum: (part.mass_kg > 10.0).then(|| {
                 let k = station.pusher.stiffness_n_per_mm * 1e3;
                 let jump = 2.0 * (mu - 0.75 * mu) * part.mass_kg * 9.80665 / k;
-                QuantumPush { velocity: 0.5e-3, travel: 40e-6, initial: 3.0 * jump }
+                QuantumPush { velocity: 0.5e-3, travel: 40e-6, initial: 3.0 * jump, clean_within: 0.25, confirm_margin: 1.0e-6 }
             }),
         }
     }

@@ -103,10 +103,14 @@ pub struct Cycle {
     min_move: Option<f64>,
     /// The heavy part's stick-slip quantum as learnt, m, and how many were seen.
     quantum: Option<(f64, usize)>,
-    /// Sum and count of the judged quantum pushes' angular errors, rad: the breakaway comes
-    /// later or sooner than the nominal friction predicts, so the table turns by a steady
-    /// extra angle before the part moves; the next quantum push is aimed that much back.
-    quantum_aim: (f64, usize),
+    /// The quantum's first guess and every sighting, sorted: the quantum planned with is their
+    /// median, so one move that was not a quantum (a partial slip judged as one) cannot drag
+    /// every later plan off, as a running mean did (one cycle's fell to 18 um from 35).
+    quantum_seen: Vec<f64>,
+    /// The clean quantum pushes' angular errors, rad, sorted: the breakaway comes later or
+    /// sooner than the nominal friction predicts, so the table turns by a steady extra angle
+    /// before the part moves; the next quantum push is aimed back by their median.
+    quantum_turns: Vec<f64>,
     /// Consecutive pushes that threw the part more than `runaway_growth` past the centre.
     thrown_across: usize,
     last_model_without_push: Option<Estimate>,
@@ -192,7 +196,12 @@ impl Cycle {
             awaiting_judgement: None,
             min_move: cfg.min_move,
             quantum: cfg.quantum.map(|q| (q.initial, 0)),
-            quantum_aim: (0.0, 0),
+            quantum_seen: {
+                let mut v = Vec::with_capacity(cfg.max_pushes + 1);
+                v.extend(cfg.quantum.map(|q| q.initial));
+                v
+            },
+            quantum_turns: Vec::with_capacity(cfg.max_pushes),
             thrown_across: 0,
             last_model_without_push: None,
             pending_friction: None,
@@ -661,15 +670,17 @@ impl Cycle {
             // A push that broke the part loose and threw it further than asked by more than
             // the tolerance shows the smallest move: learn it up (never down).
             let moved = mv[0].hypot(mv[1]);
-            if let (true, Some((q, n))) = (quantum, self.quantum) {
-                // A quantum push that moved the part by something like a quantum measures it:
-                // running mean, the first sighting replacing the guess.
+            if let (true, Some((q, n)), Some(qp)) = (quantum, self.quantum, self.cfg.quantum) {
+                // A quantum push that moved the part by something like a quantum measures it.
                 if moved > 0.5 * q && moved < 1.6 * q {
-                    self.quantum = Some(if n == 0 { (moved, 1) } else { ((q * n as f64 + moved) / (n + 1) as f64, n + 1) });
+                    insert_sorted(&mut self.quantum_seen, moved);
+                    self.quantum = Some((median_near(&self.quantum_seen, q), n + 1));
                     // Judged against the direction it was aimed at, so this is the steady
-                    // turn alone, whatever correction that aim already carried.
-                    self.quantum_aim.0 += angular_error;
-                    self.quantum_aim.1 += 1;
+                    // turn alone, whatever correction that aim already carried; only from a
+                    // clean one-quantum move.
+                    if (moved - q).abs() <= qp.clean_within * q {
+                        insert_sorted(&mut self.quantum_turns, angular_error);
+                    }
                 }
             }
             if let (false, Some(m)) = (quantum, self.min_move) {
@@ -722,7 +733,14 @@ impl Cycle {
             }
             return;
         }
-        let arc_needed = if self.window_corrected { self.cfg.corrected_min_arc } else { TAU };
+        let mut arc_needed = if self.window_corrected { self.cfg.corrected_min_arc } else { TAU };
+        if let (Some(qp), Some((q, _))) = (self.cfg.quantum, self.quantum) {
+            // Below a quantum the next push throws the part a quantum out again: from just
+            // outside the tolerance, see the whole turn first (see `QuantumPush::confirm_margin`).
+            if e.offset < self.cfg.tolerance + qp.confirm_margin && e.offset < 2.0 * q - self.cfg.tolerance {
+                arc_needed = TAU;
+            }
+        }
         if e.offset < self.cfg.full_revolution_below && e.covered() + 1e-9 < arc_needed {
             return;
         }
@@ -763,8 +781,7 @@ impl Cycle {
                 // a quantum off again, and the cycle can circle at one quantum for minutes.
                 let straight = (e.offset - q).abs() < (0.8 * self.cfg.tolerance).max(0.1 * q);
                 let beta = if straight { 0.0 } else { (e.offset / (2.0 * q)).clamp(-1.0, 1.0).acos() };
-                let (sum, n) = self.quantum_aim;
-                Some(if n > 0 { beta - sum / n as f64 } else { beta })
+                Some(beta - median_near(&self.quantum_turns, 0.0))
             }
             _ => None,
         };
@@ -1093,6 +1110,30 @@ fn shaped_move(filter: &ringcenter_core::filter::Sos, plan: &FullPlan, slide: f6
     }
     out.truncate(summary.samples);
     Some(Command::SlideStream { velocities: out })
+}
+
+/// Insert `x` into the sorted `v` (its capacity is reserved for the cycle's pushes).
+fn insert_sorted(v: &mut Vec<f64>, x: f64) {
+    let i = v.partition_point(|&y| y < x);
+    v.insert(i, x);
+}
+
+/// The median of the sorted `v`; of an even count, whichever middle value is nearer `prior`
+/// (so a single sighting against the first guess does not move it alone); `prior` if empty.
+fn median_near(v: &[f64], prior: f64) -> f64 {
+    let n = v.len();
+    if n == 0 {
+        return prior;
+    }
+    if n % 2 == 1 {
+        return v[n / 2];
+    }
+    let (a, b) = (v[n / 2 - 1], v[n / 2]);
+    if (a - prior).abs() <= (b - prior).abs() {
+        a
+    } else {
+        b
+    }
 }
 
 /// "3rd", "4th", ... for fault messages.
