@@ -40,6 +40,14 @@ pub struct CycleConfig {
     /// default 0.5 um is the spread of the final full-revolution estimate against the truth on
     /// the roughest thesis part (18.9 kg, 0.5 um surface noise, 6 um form): -0.57 to +0.66 um.
     pub measurement_uncertainty: f64,
+    /// A centred decision from a full-revolution estimate less than this inside the guarded
+    /// limit (tolerance less `measurement_uncertainty`) waits for a second revolution and
+    /// decides on the fit of both, m. On the rough 18.9 kg part one revolution's estimate is
+    /// off the truth by 0.30 um rms (-0.74 to +0.54 um over 100 shaped cycles), so an estimate
+    /// at the limit is centred or not by luck (one cycle: 2.00 um estimated, 2.52 um true);
+    /// twice the samples halve the noise's variance. `None`: decide on one revolution (the
+    /// light, smoother parts; on by the same mass rule as `quantum`).
+    pub second_revolution_margin: Option<f64>,
     /// Below this offset a push waits for a model over a full revolution: on a shorter arc the
     /// part's form error can pass for offset of this size, m.
     pub full_revolution_below: f64,
@@ -252,6 +260,7 @@ impl CycleConfig {
             confirm_full_revolution: true,
             centred_margin_bands: 0.0,
             measurement_uncertainty: 0.5e-6,
+            second_revolution_margin: (part.mass_kg > 10.0).then_some(0.5e-6),
             full_revolution_below: 30e-6,
             learn_form: true,
             corrected_min_arc: std::f64::consts::PI,

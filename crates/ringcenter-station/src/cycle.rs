@@ -724,7 +724,12 @@ impl Cycle {
         // estimate alone would pass parts whose true offset is just outside.
         let guard = self.cfg.measurement_uncertainty.min(0.5 * self.cfg.tolerance);
         if e.offset + self.cfg.centred_margin_bands * decision.band.min(self.cfg.tolerance) <= self.cfg.tolerance - guard {
-            if !self.cfg.confirm_full_revolution || e.covered() + 1e-9 >= TAU {
+            // Just inside the guarded limit, one revolution's estimate of a rough part is a
+            // toss-up against a truth just outside: decide on two (see
+            // `CycleConfig::second_revolution_margin`).
+            let grey = self.cfg.second_revolution_margin.is_some_and(|m| e.offset > self.cfg.tolerance - guard - m);
+            let turns = if grey { 2.0 } else { 1.0 };
+            if !self.cfg.confirm_full_revolution || e.covered() + 1e-9 >= turns * TAU {
                 self.centred_at = Some(t);
                 self.log.push(t, Event::Centred { offset: e.offset, direction: e.direction });
                 self.collecting = false;
