@@ -746,6 +746,11 @@ impl Cycle {
                 arc_needed = TAU;
             }
         }
+        if self.cfg.second_revolution_margin.is_some_and(|m| e.offset < self.cfg.tolerance - guard + m) {
+            // Just outside the guarded limit the same toss-up, the other way: a part that is
+            // centred would be pushed out of it again.
+            arc_needed = 2.0 * TAU;
+        }
         if e.offset < self.cfg.full_revolution_below && e.covered() + 1e-9 < arc_needed {
             return;
         }
