@@ -1,4 +1,4 @@
-//! Stiction-resonance shaping in the cycle (issue 5, thesis ch. 5), applied above 15 kg when on:
+//! Stiction-resonance shaping in the cycle (issue 5, thesis ch. 5), on by default above 15 kg:
 //! on the 18.9 kg part the bandstop-shaped controlled moves, started at the part, leave fewer
 //! overshoots than the plain moves and every cycle still centres; the endgame's one-quantum
 //! pushes are played plain, with no filter lag in their lead angle (shaped, they landed
@@ -25,13 +25,13 @@ fn batch(bandstop: bool) -> PartStats {
     run_batch(&spec, &|| {}).unwrap().remove(0)
 }
 
-/// Off by default (4 of 200 part-4 cycles time out with it, none without: docs/cycle.md); when
-/// on, only parts of 15 kg and up are shaped.
+/// On by default (every one of 400 part-4 cycles, seeds 1-4 alone and in the 4-part batch,
+/// centres with it: docs/cycle.md); only parts of 15 kg and up are shaped.
 #[test]
-fn shaping_is_off_by_default_and_for_heavy_parts_only() {
+fn shaping_is_on_by_default_and_for_heavy_parts_only() {
     let station = load_station("thesis-prototype").unwrap();
     let heavy = CycleConfig::new(&station, &load_part("thesis-part-4").unwrap());
-    assert!(!heavy.bandstop);
+    assert!(heavy.bandstop);
     assert!(heavy.part_mass >= heavy.bandstop_min_mass);
     let light = CycleConfig::new(&station, &load_part("thesis-part-1").unwrap());
     assert!(light.part_mass < light.bandstop_min_mass);

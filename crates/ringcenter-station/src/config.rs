@@ -123,9 +123,10 @@ pub struct CycleConfig {
     /// reaction model predicts (width ratio 4), starting at the part, the filter's lag in the
     /// lead angle. Played plain: quantum pushes (one breakaway jump, nothing to smooth), pushes
     /// slower than the model's contact loss (no resonance to take out) and profiles the slide
-    /// cannot follow. Off by default (`--bandstop` turns it on): on part 4 it cuts overshoots
-    /// by a third and the median by 1-3 s, but 4 of 200 cycles then time out in the quantum
-    /// endgame where none does without it (docs/cycle.md), and every cycle centred comes first.
+    /// cannot follow. On by default (`--no-bandstop` turns it off): on part 4 it cuts overshoots
+    /// by a third and the median by 1.5-4 s, and with the endgame's robust quantum and the
+    /// second revolution at the limit every one of 400 part-4 cycles (seeds 1-4, alone and in
+    /// the 4-part batch) centres with it (docs/cycle.md, "Making the endgame sure").
     pub bandstop: bool,
     pub bandstop_min_mass: f64,
     /// The planner's reaction model of the part (nominal values, not the truth).
@@ -299,7 +300,7 @@ impl CycleConfig {
             adaptation: true,
             adaptation_config: AdaptationConfig { max_abs: 200e-6, learn_below: 300e-6, max_step_fraction: 0.5, ..AdaptationConfig::THESIS },
             compensation: true,
-            bandstop: false,
+            bandstop: true,
             bandstop_min_mass: 15.0,
             compensation_config: CompensationConfig {
                 // Past first contact the pusher must compress the contact and the presliding

@@ -22,14 +22,14 @@ pub struct CycleFlags {
     /// Turn off the discrete adaptation of the push (thesis eq. 6.16-6.18).
     #[arg(long)]
     pub no_adaptation: bool,
-    /// Turn on stiction-resonance shaping: heavy parts' (15 kg and up) controlled moves are
-    /// streamed through a 3rd-order Butterworth bandstop around the stiction resonance the
-    /// planner predicts, starting at the part, the filter's lag added to the lead angle (thesis
-    /// ch. 5); one-quantum pushes and pushes too slow for the part to leave the pusher stay
-    /// plain. Off by default: on part 4 it cuts overshoots by a third and the median by 1-3 s,
-    /// but 2 % of its cycles then time out in the endgame (docs/cycle.md).
+    /// Turn off stiction-resonance shaping. By default heavy parts' (15 kg and up) controlled
+    /// moves are streamed through a 3rd-order Butterworth bandstop around the stiction
+    /// resonance the planner predicts, starting at the part, the filter's lag added to the lead
+    /// angle (thesis ch. 5); one-quantum pushes and pushes too slow for the part to leave the
+    /// pusher stay plain. On part 4 shaping cuts overshoots by a third and the median cycle by
+    /// 1.5-4 s (docs/cycle.md).
     #[arg(long)]
-    pub bandstop: bool,
+    pub no_bandstop: bool,
     /// Turn off free-sliding compensation (thesis ch. 5).
     #[arg(long)]
     pub no_free_slide_compensation: bool,
@@ -71,7 +71,7 @@ impl CycleFlags {
         }
         c.adaptation = !self.no_adaptation;
         c.compensation = !self.no_free_slide_compensation;
-        c.bandstop = self.bandstop;
+        c.bandstop = !self.no_bandstop;
         c.friction_estimation = !self.no_friction_estimation;
         c.friction_from_force = self.friction_from_force;
         if let Some(v) = self.fixed_velocity_mm_per_min {
