@@ -1,7 +1,10 @@
 //! Robustness to the true friction: `robust PART CYCLES FACTOR` runs a seeded batch with the
 //! part's true mu_s (and mu_k) scaled by FACTOR while the controller keeps its nominal belief.
 //! EST=0 turns live friction estimation off, FORCE=1 adds the sampled peak force to it,
-//! SERVO_HZ sets the servo rate, SEED the batch seed; VERBOSE=1 prints each push's estimate.
+//! SERVO_HZ sets the servo rate, SEED the batch seed; VERBOSE=1 prints each push's estimate,
+//! PUSHES=1 each push planned and judged; BANDSTOP=0|1 sets shaping, SECOND=0 turns off the
+//! second revolution at the limit, NORUNAWAY=1 lets cycles push on to the timeout (as the
+//! robustness test does).
 use ringcenter_presets::*;
 use ringcenter_runner::run::*;
 use ringcenter_station::events::Event;
@@ -22,6 +25,13 @@ fn main() {
     let mut config = CycleConfig::new(&station, &part);
     config.friction_estimation = env("EST").map_or(true, |v| v != 0.0);
     config.friction_from_force = env("FORCE").is_some_and(|v| v != 0.0);
+    config.bandstop = env("BANDSTOP").map_or(config.bandstop, |v| v != 0.0);
+    if env("SECOND").is_some_and(|v| v == 0.0) {
+        config.second_revolution_margin = None;
+    }
+    if env("NORUNAWAY").is_some() {
+        config.runaway_growth = f64::INFINITY;
+    }
     if let Some(hz) = env("SERVO_HZ") {
         config.servo_rate = hz;
     }
@@ -36,7 +46,19 @@ fn main() {
         ok += centred as usize;
         pushes += out.result.pushes;
         times.push(out.result.cycle_time);
+        let mut i = 0;
         for e in out.log.iter() {
+            if std::env::var("PUSHES").is_ok() {
+                match &e.event {
+                    Event::PushPlanned(p) => {
+                        let tr = out.pushes.get(i).map_or(f64::NAN, |t| t.before[0].hypot(t.before[1]) * 1e6);
+                        i += 1;
+                        println!("  {:6.2} cycle {k} push {} est {:.1} (true {tr:.1}) um v {:.0} mm/min aim {:.1} deg", e.t, p.number, p.offset * 1e6, p.velocity * 6e4, p.aim_off_axis.to_degrees());
+                    }
+                    Event::PushJudged { number, offset_after, angular_error, .. } => println!("  {:6.2}    judged {number} after {:.1} um ang err {:.1} deg", e.t, offset_after * 1e6, angular_error.to_degrees()),
+                    _ => {}
+                }
+            }
             if let Event::FrictionEstimated(f) = &e.event {
                 errs.push(f.mu_static / truth.mu_static - 1.0);
                 if std::env::var("VERBOSE").is_ok() {
