@@ -40,6 +40,14 @@ pub struct CycleConfig {
     /// default 0.5 um is the spread of the final full-revolution estimate against the truth on
     /// the roughest thesis part (18.9 kg, 0.5 um surface noise, 6 um form): -0.57 to +0.66 um.
     pub measurement_uncertainty: f64,
+    /// A centred decision from a full-revolution estimate less than this inside the guarded
+    /// limit (tolerance less `measurement_uncertainty`) waits for a second revolution and
+    /// decides on the fit of both, m. On the rough 18.9 kg part one revolution's estimate is
+    /// off the truth by 0.30 um rms (-0.74 to +0.54 um over 100 shaped cycles), so an estimate
+    /// at the limit is centred or not by luck (one cycle: 2.00 um estimated, 2.52 um true);
+    /// twice the samples halve the noise's variance. `None`: decide on one revolution (the
+    /// light, smoother parts; on by the same mass rule as `quantum`).
+    pub second_revolution_margin: Option<f64>,
     /// Below this offset a push waits for a model over a full revolution: on a shorter arc the
     /// part's form error can pass for offset of this size, m.
     pub full_revolution_below: f64,
@@ -117,9 +125,10 @@ pub struct CycleConfig {
     /// reaction model predicts (width ratio 4), starting at the part, the filter's lag in the
     /// lead angle. Played plain: quantum pushes (one breakaway jump, nothing to smooth), pushes
     /// slower than the model's contact loss (no resonance to take out) and profiles the slide
-    /// cannot follow. Off by default (`--bandstop` turns it on): on part 4 it cuts overshoots
-    /// by a third and the median by 1-3 s, but 4 of 200 cycles then time out in the quantum
-    /// endgame where none does without it (docs/cycle.md), and every cycle centred comes first.
+    /// cannot follow. On by default (`--no-bandstop` turns it off): on part 4 it cuts overshoots
+    /// by a third and the median by 1.5-4 s, and with the endgame's robust quantum and the
+    /// second revolution at the limit every one of 400 part-4 cycles (seeds 1-4, alone and in
+    /// the 4-part batch) centres with it (docs/cycle.md, "Making the endgame sure").
     pub bandstop: bool,
     pub bandstop_min_mass: f64,
     /// The planner's reaction model of the part (nominal values, not the truth).
@@ -182,6 +191,16 @@ pub struct QuantumPush {
     pub travel: f64,
     /// First guess of the quantum, m, until one is seen.
     pub initial: f64,
+    /// A quantum push whose move is further than this fraction of the learnt quantum from it
+    /// was no clean one-quantum breakaway (a partial slip, or a second one): its direction
+    /// teaches the aim nothing. The plateau gives the quantum to +-5 % over its range of
+    /// travel and the judged moves scatter by 3-6 %, so 0.25 is 4 to 8 of those.
+    pub clean_within: f64,
+    /// A quantum push from an estimate less than this above the tolerance waits for a full
+    /// revolution's model, m: the push throws the part a quantum out and costs at least two
+    /// more pushes, while the half-turn model of a rough heavy part is off the truth by up to
+    /// about 0.9 um, so the part may well be centred already.
+    pub confirm_margin: f64,
 }
 
 /// Following and push gains of a part family (issue 5's gain schedule).
@@ -244,6 +263,7 @@ impl CycleConfig {
             confirm_full_revolution: true,
             centred_margin_bands: 0.0,
             measurement_uncertainty: 0.5e-6,
+            second_revolution_margin: (part.mass_kg > 10.0).then_some(0.5e-6),
             full_revolution_below: 30e-6,
             learn_form: true,
             corrected_min_arc: std::f64::consts::PI,
@@ -282,7 +302,7 @@ impl CycleConfig {
             adaptation: true,
             adaptation_config: AdaptationConfig { max_abs: 200e-6, learn_below: 300e-6, max_step_fraction: 0.5, ..AdaptationConfig::THESIS },
             compensation: true,
-            bandstop: false,
+            bandstop: true,
             bandstop_min_mass: 15.0,
             compensation_config: CompensationConfig {
                 // Past first contact the pusher must compress the contact and the presliding
@@ -331,7 +351,7 @@ impl CycleConfig {
             quantum: (part.mass_kg > 10.0).then(|| {
                 let k = station.pusher.stiffness_n_per_mm * 1e3;
                 let jump = 2.0 * (mu - 0.75 * mu) * part.mass_kg * 9.80665 / k;
-                QuantumPush { velocity: 0.5e-3, travel: 40e-6, initial: 3.0 * jump }
+                QuantumPush { velocity: 0.5e-3, travel: 40e-6, initial: 3.0 * jump, clean_within: 0.25, confirm_margin: 1.0e-6 }
             }),
         }
     }
