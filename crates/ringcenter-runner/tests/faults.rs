@@ -1,7 +1,8 @@
 //! Issue 4's faults: a part that does not cover the axis (R <= d) is no part; an E-stop during
 //! a push stops the slide within one servo period and the spindle under its deceleration
 //! limit, with a complete record; a spindle forced above the centrifugal limit (eq. 3.8) makes
-//! the part slip, detected, never reported centred.
+//! the part slip, detected, never reported centred; a cycle centred before its timeout is not
+//! failed by the retract that follows.
 
 mod common;
 use ringcenter_sim::{SimOptions, SimStation};
@@ -80,4 +81,22 @@ fn spindle_above_the_centrifugal_limit_slips_and_is_never_centred() {
     assert!(!o.result.centered, "{:?}", o.result);
     assert!(o.last.events.breakaways > 0, "the part really slipped: {:?}", o.result);
     assert!(matches!(o.result.fault, Some(Fault::PartSlipped { .. })), "{:?}", o.result.fault);
+}
+
+#[test]
+fn a_cycle_centred_before_the_timeout_is_not_failed_by_its_retract() {
+    let part = common::part("thesis-part-1");
+    let spec = |timeout: f64| {
+        let mut cfg = common::config(&part);
+        cfg.timeout = timeout;
+        ringcenter_runner::RunSpec { station: common::station(), part: part.clone(), true_part: None, config: cfg, seed: 3, offset: 5e-3, direction: 0.5, pacing: Default::default() }
+    };
+    let first = ringcenter_runner::run_cycle(&spec(60.0)).unwrap();
+    assert!(first.result.centered, "{:?}", first.result);
+    // The retract and spin-down take seconds more: a timeout just after the centred decision
+    // falls inside them.
+    let t = first.result.cycle_time;
+    assert!(first.result.total_time > t + 0.5);
+    let again = ringcenter_runner::run_cycle(&spec(t + 0.05)).unwrap();
+    assert!(again.result.centered && again.result.fault.is_none(), "{:?}", again.result);
 }

@@ -300,7 +300,8 @@ impl Cycle {
         if fb.estop && self.fault.is_none() {
             self.fail(t, Fault::EStop, station);
         }
-        if self.fault.is_none() && t > self.cfg.timeout {
+        // The timeout bounds the centring; a cycle centred in time is not failed by its retract.
+        if self.fault.is_none() && self.centred_at.is_none() && t > self.cfg.timeout {
             self.fail(t, Fault::Timeout { after_s: self.cfg.timeout }, station);
         }
         if self.fault.is_none() && force > self.cfg.collision_force {
