@@ -41,13 +41,15 @@ fn gate(part: &str, factor: f64, n: u64) {
     assert!(on.1 < off.1, "{part} mu x{factor}: fewer pushes with estimation");
 }
 
-/// 3 cycles here: off 0/3 centred (timeouts, 36.0 pushes), on 3/3 with 11.3 pushes.
+/// 3 cycles here, shaping on: off 3/3 centred with 13.7 pushes, on 3/3 with 10.7 (plain pushes
+/// before the endgame work: off 0/3, timeouts after 36 pushes).
 #[test]
 fn heavy_part_friction_40_percent_low() {
     gate("thesis-part-4", 0.6, 3);
 }
 
-/// Not met with shaping on by default (docs/cycle.md, "Making the endgame sure"). Before:
+/// Not met with shaping on by default (docs/cycle.md, "Making the endgame sure"): on the
+/// merged code these 6 cycles centre either way, with 10.0 pushes off and 10.7 on. Before:
 /// plain pushes, off 6/6 centred with 11.5 pushes, on 6/6 with 10.3. Shaped, on the code
 /// before the endgame work too, 5/6 (one endgame timeout). Over 24 cycles (`robust
 /// thesis-part-4 24 1.4`, NORUNAWAY=1, EST=1): before, plain 24/24 and shaped 20/24; now,
