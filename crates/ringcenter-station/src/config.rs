@@ -144,6 +144,12 @@ pub struct CycleConfig {
     /// A running estimate within this fraction of the nominal mu_s plans with the nominal
     /// (the per-push estimates scatter by about that much on the twin, docs/planning.md).
     pub friction_dead_band: f64,
+    /// While a planned push waits for its start angle the window keeps filling: each fresher
+    /// valid model may end the cycle centred or re-plan the (plain) push from the longer arc.
+    /// On for light parts (4-part 50-cycle batches, seeds 1-3: medians 0.2-2.1 s lower, 0.3-1.3
+    /// fewer pushes); off for the heavy family, where it cost part 4 3.5-5.6 s of median and
+    /// 1-2 timeouts in 50 even with its fine pushes left alone (docs/cycle.md).
+    pub replan_while_waiting: bool,
     /// Wait after a push before collecting data again, s (the part may still slide).
     pub settle: f64,
     /// Contact force that counts as a collision, N.
@@ -312,6 +318,7 @@ impl CycleConfig {
                 slide: None,
             },
             slide_loop: ServoSlide::triple_pole(station.slide.moving_mass_kg, station.slide.stiffness_bandwidth_hz, station.slide.servo_rate_hz).ok(),
+            replan_while_waiting: part.mass_kg <= HEAVY_PART_KG,
             settle: 0.2,
             collision_force: 2000.0,
             unplanned_contact_force: 20.0,

@@ -378,7 +378,13 @@ impl Cycle {
                 }
                 if self.phase == Phase::Follow && self.fresh {
                     self.fresh = false;
-                    self.on_model(t, station);
+                    self.on_model(t, station, false);
+                }
+                // The window keeps filling while the table turns to the push angle: decide
+                // again on each fresher model (centred now? a better plan?).
+                if self.phase == Phase::WaitPushAngle && self.fresh && self.cfg.replan_while_waiting {
+                    self.fresh = false;
+                    self.on_model(t, station, true);
                 }
                 if self.phase == Phase::WaitPushAngle {
                     self.maybe_start_push(t, theta, station);
@@ -613,10 +619,16 @@ impl Cycle {
         }
     }
 
-    /// A fresh model while following: judge the last push, check for slips, decide.
-    fn on_model(&mut self, t: f64, station: &mut dyn Station) {
+    /// A fresh model while following: judge the last push, check for slips, decide. With
+    /// `replan` (a push is planned and waits for its angle), a centred model ends the wait and
+    /// a plain push is planned again from the longer arc; a planned quantum push, a spindle
+    /// change or a start angle the table has already passed keeps the plan as it is.
+    fn on_model(&mut self, t: f64, station: &mut dyn Station, replan: bool) {
         let Some((e, decision)) = self.latest else { return };
         if !decision.valid {
+            return;
+        }
+        if replan && self.planned.is_some_and(|p| p.3.is_some()) {
             return;
         }
         let centre = Centre { offset: e.offset, direction: e.direction };
@@ -715,6 +727,7 @@ impl Cycle {
         if e.offset + self.cfg.centred_margin_bands * decision.band.min(self.cfg.tolerance) <= self.cfg.tolerance - guard {
             if !self.cfg.confirm_full_revolution || e.covered() + 1e-9 >= TAU {
                 self.centred_at = Some(t);
+                self.planned = None;
                 self.log.push(t, Event::Centred { offset: e.offset, direction: e.direction });
                 self.collecting = false;
                 let _ = station.command(Command::SlideStop { decel: self.info.slide_max_accel });
@@ -730,12 +743,12 @@ impl Cycle {
         if self.cfg.learn_form && self.pushes == 0 && e.covered() + 1e-9 < TAU {
             return;
         }
-        if self.pushes >= self.cfg.max_pushes {
+        if !replan && self.pushes >= self.cfg.max_pushes {
             self.fail(t, Fault::TooManyPushes { pushes: self.pushes }, station);
             return;
         }
         // Turn as fast as the new offset allows before planning against that speed.
-        if self.cfg.spindle_override.is_none() {
+        if !replan && self.cfg.spindle_override.is_none() {
             if let Ok(c) = self.spindle.choose(e.offset) {
                 let mut speed = c.speed.min(self.follower_reach(e.offset));
                 let fine = e.offset < self.cfg.fine_below;
@@ -768,6 +781,9 @@ impl Cycle {
             }
             _ => None,
         };
+        if replan && quantum_beta.is_some() {
+            return;
+        }
         let detour = match (self.min_move, quantum_beta) {
             (Some(m), None) if e.offset < m - 0.8 * self.cfg.tolerance => self.cfg.detour_factor * m,
             _ => 0.0,
@@ -778,29 +794,46 @@ impl Cycle {
         };
         match planned {
             Ok(plan) => {
-                self.pushes += 1;
-                let rec = PushPlanRecord {
-                    number: self.pushes,
-                    offset: e.offset,
-                    direction: e.direction,
-                    radius: e.radius,
-                    velocity: plan.push.push_velocity,
-                    distance: plan.push.commanded_distance,
-                    lead_angle: plan.push.lead_angle,
-                    theta_start: plan.push.theta_start,
-                    jump_in_target: plan.push.jump_in_target,
-                    final_target: plan.push.final_target,
-                    adaptation: self.adaptation.p(),
-                    pushes_needed: plan.velocity.pushes,
-                    detour,
-                    aim_off_axis: quantum_beta.unwrap_or(0.0),
-                };
-                self.log.push(t, Event::PushPlanned(rec));
+                if replan {
+                    // A start angle the table has just passed would cost a whole turn: the
+                    // plan made from the shorter arc starts instead.
+                    let ahead = (plan.push.theta_start - self.wait_prev_theta + PI).rem_euclid(TAU) - PI;
+                    let step = self.spindle_speed.abs() * self.cfg.servo_period();
+                    // (`wait_prev_theta` is the last tick's angle: the window opens half a step
+                    // before the start angle, so this tick may still start it.)
+                    if !(ahead * self.spindle_speed.signum() > 0.5 * step) {
+                        return;
+                    }
+                } else {
+                    self.wait_prev_theta = f64::NAN;
+                    self.enter(t, Phase::WaitPushAngle);
+                }
                 self.planned = Some((plan, e, detour, quantum_beta));
-                self.wait_prev_theta = f64::NAN;
-                self.enter(t, Phase::WaitPushAngle);
             }
+            // A replan that fails keeps the plan it would have replaced.
+            Err(_) if replan => {}
             Err(detail) => self.fail(t, Fault::Planning { detail }, station),
+        }
+    }
+
+    /// The record of the plan a push is about to play (logged when it starts, so a plan
+    /// refreshed during the wait is the one recorded).
+    fn plan_record(&self, number: usize, plan: &FullPlan, e: &Estimate, detour: f64, quantum_beta: Option<f64>) -> PushPlanRecord {
+        PushPlanRecord {
+            number,
+            offset: e.offset,
+            direction: e.direction,
+            radius: e.radius,
+            velocity: plan.push.push_velocity,
+            distance: plan.push.commanded_distance,
+            lead_angle: plan.push.lead_angle,
+            theta_start: plan.push.theta_start,
+            jump_in_target: plan.push.jump_in_target,
+            final_target: plan.push.final_target,
+            adaptation: self.adaptation.p(),
+            pushes_needed: plan.velocity.pushes,
+            detour,
+            aim_off_axis: quantum_beta.unwrap_or(0.0),
         }
     }
 
@@ -953,7 +986,10 @@ impl Cycle {
             return;
         }
         self.planned = None;
+        self.pushes += 1;
         let number = self.pushes;
+        let rec = self.plan_record(number, &plan, &before, detour, quantum_beta);
+        self.log.push(t, Event::PushPlanned(rec));
         let cmd = Command::SlideMove {
             target: plan.push.jump_in_target,
             velocity: plan.push.rapid_velocity,
