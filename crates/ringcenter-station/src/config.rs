@@ -146,9 +146,9 @@ pub struct CycleConfig {
     pub friction_dead_band: f64,
     /// While a planned push waits for its start angle the window keeps filling: each fresher
     /// valid model may end the cycle centred or re-plan the (plain) push from the longer arc.
-    /// On for light parts (4-part 50-cycle batches, seeds 1-3: medians 0.2-2.1 s lower, 0.3-1.3
-    /// fewer pushes); off for the heavy family, where it cost part 4 3.5-5.6 s of median and
-    /// 1-2 timeouts in 50 even with its fine pushes left alone (docs/cycle.md).
+    /// On for light parts (4-part 50-cycle batches, seeds 1-3: medians 0.1-2.2 s lower, 0.3-1.4
+    /// fewer pushes); off for the heavy family, where it cost part 4 3.4-6.8 s of median and up
+    /// to 2 timeouts in 50, with or without its fine pushes re-planned (docs/cycle.md).
     pub replan_while_waiting: bool,
     /// Wait after a push before collecting data again, s (the part may still slide).
     pub settle: f64,
