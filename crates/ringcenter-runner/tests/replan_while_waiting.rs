@@ -1,47 +1,56 @@
 //! Re-planning during the wait for the push angle (docs/cycle.md, "Light parts' cycle time"):
-//! a light part's push is played from the newest valid model the window has when it starts,
-//! not from the one that first planned it; with the option off it is played from the older
-//! one; the heavy family keeps it off.
+//! a light part's push is played from a model the window made while it waited (every 30 deg
+//! of turn), not from the one that first planned it; with the option off it is played from the
+//! older one; the heavy family keeps it off.
 mod common;
 use common::*;
-use ringcenter_station::events::Event;
+use ringcenter_station::events::{Event, Phase};
 
-/// Of the pushes in these cycles, how many were played from the newest valid model seen
-/// before they started, and how many pushes there were.
-fn newest_model_share(replan: bool) -> (usize, usize) {
+/// Of the pushes in these cycles, how many were played from a model made during their wait
+/// for the push angle (not from the one that first planned them), and how many pushes there
+/// were.
+fn replanned_share(replan: bool) -> (usize, usize) {
     let p = part("thesis-part-1");
-    let (mut newest, mut total) = (0, 0);
+    let (mut replanned, mut total) = (0, 0);
     for (seed, offset_mm, dir) in [(31u64, 6.0, 0.4), (32, 12.0, 2.5), (33, 3.0, 4.0), (34, 17.0, 5.5)] {
         let mut c = config(&p);
         c.replan_while_waiting = replan;
         let o = run(&p, c, seed, offset_mm * 1e-3, dir);
         assert!(o.result.centered && o.result.fault.is_none(), "seed {seed}: {:?}", o.result);
         assert!(o.final_offset_true() <= 2.5e-6, "seed {seed}: {} um", o.final_offset_true() * 1e6);
-        let mut last_valid = None;
+        let mut during_wait: Vec<f64> = Vec::new();
+        let mut waiting = false;
         for e in o.log.iter() {
             match &e.event {
-                Event::Model { estimate, valid: true, .. } => last_valid = Some(estimate.offset),
+                Event::Phase { phase } => {
+                    waiting = *phase == Phase::WaitPushAngle;
+                    if waiting {
+                        during_wait.clear();
+                    }
+                }
+                Event::Model { estimate, valid: true, .. } if waiting => during_wait.push(estimate.offset),
                 Event::PushPlanned(rec) => {
                     total += 1;
-                    if last_valid == Some(rec.offset) {
-                        newest += 1;
+                    if during_wait.contains(&rec.offset) {
+                        replanned += 1;
                     }
                 }
                 _ => {}
             }
         }
     }
-    (newest, total)
+    (replanned, total)
 }
 
 #[test]
-fn light_pushes_are_played_from_the_newest_model() {
-    let (on, n_on) = newest_model_share(true);
-    let (off, n_off) = newest_model_share(false);
-    // Measured (seeds 31-34): on 18 of 18, off 0 of 23 (and 5 more pushes). A push may keep an
-    // older plan when the fresher one's start angle has just passed, hence 80 %, not all.
-    assert!(on * 10 >= n_on * 8, "replanning: {on} of {n_on} pushes from the newest model");
-    assert!(off * 10 <= n_off * 3, "without: {off} of {n_off} pushes from the newest model");
+fn light_pushes_are_played_from_the_models_of_their_wait() {
+    let (on, n_on) = replanned_share(true);
+    let (off, n_off) = replanned_share(false);
+    println!("replanning: {on} of {n_on} pushes from a model of their wait; without: {off} of {n_off}");
+    // Measured (seeds 31-34): 19 of 19, and 0 of 23 without. Re-planned every 30 deg of turn,
+    // a push whose wait is shorter keeps its first plan, hence 80 %, not all.
+    assert!(on * 10 >= n_on * 8, "replanning: {on} of {n_on} pushes from a model of their wait");
+    assert_eq!(off, 0, "without: {off} of {n_off} pushes from a model of their wait");
 }
 
 #[test]

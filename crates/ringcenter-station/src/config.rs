@@ -161,6 +161,8 @@ pub struct CycleConfig {
     /// fewer pushes); off for the heavy family, where it cost part 4 3.4-6.8 s of median and up
     /// to 2 timeouts in 50, with or without its fine pushes re-planned (docs/cycle.md).
     pub replan_while_waiting: bool,
+    /// Table turn between those decisions, rad.
+    pub replan_every: f64,
     /// Wait after a push before collecting data again, s (the part may still slide).
     pub settle: f64,
     /// Contact force that counts as a collision, N.
@@ -341,6 +343,7 @@ impl CycleConfig {
             },
             slide_loop: ServoSlide::triple_pole(station.slide.moving_mass_kg, station.slide.stiffness_bandwidth_hz, station.slide.servo_rate_hz).ok(),
             replan_while_waiting: part.mass_kg <= HEAVY_PART_KG,
+            replan_every: 30f64.to_radians(),
             settle: 0.2,
             collision_force: 2000.0,
             unplanned_contact_force: 20.0,

@@ -134,6 +134,9 @@ pub struct Cycle {
     retract_commanded: bool,
     /// Table angle at the previous tick while waiting for the push angle.
     wait_prev_theta: f64,
+    /// Table angle of the last decision while waiting for the push angle (NaN: the wait has
+    /// just begun, the next tick starts the count).
+    replanned_at: f64,
 }
 
 impl Cycle {
@@ -219,6 +222,7 @@ impl Cycle {
             spindle_settled_at: 0.0,
             retract_commanded: false,
             wait_prev_theta: f64::NAN,
+            replanned_at: f64::NAN,
             cfg,
         })
     }
@@ -392,9 +396,17 @@ impl Cycle {
                 }
                 // The window keeps filling while the table turns to the push angle: decide
                 // again on each fresher model (centred now? a better plan?).
+                // Every `replan_every` of turn, not on every 5 deg model: a plan with its
+                // model-predictive compensation costs up to milliseconds on a light part
+                // (its free slide under the probe's force is long to simulate).
                 if self.phase == Phase::WaitPushAngle && self.fresh && self.cfg.replan_while_waiting {
                     self.fresh = false;
-                    self.on_model(t, station, true);
+                    if self.replanned_at.is_nan() {
+                        self.replanned_at = theta;
+                    } else if (theta - self.replanned_at).abs() >= self.cfg.replan_every {
+                        self.replanned_at = theta;
+                        self.on_model(t, station, true);
+                    }
                 }
                 if self.phase == Phase::WaitPushAngle {
                     self.maybe_start_push(t, theta, station);
@@ -839,6 +851,7 @@ impl Cycle {
                     }
                 } else {
                     self.wait_prev_theta = f64::NAN;
+                    self.replanned_at = f64::NAN;
                     self.enter(t, Phase::WaitPushAngle);
                 }
                 self.planned = Some((plan, e, detour, quantum_beta));
