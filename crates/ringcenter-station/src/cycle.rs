@@ -945,7 +945,7 @@ impl Cycle {
         let h = 1e-6;
         let dx = (surface_on_line(e.offset, e.radius, psi + h) - surface_on_line(e.offset, e.radius, psi - h)) / (2.0 * h);
         input.start_velocity = dx * self.spindle_speed;
-        planner.plan(&input).map_err(|x| x.to_string())
+        planner.replan_start(&input, &first).map_err(|x| x.to_string())
     }
 
     /// Plan a one-quantum push whose contact comes at table angle phi + beta: the part moves
@@ -983,7 +983,7 @@ impl Cycle {
         let h = 1e-6;
         let dx = (surface_on_line(offset, e.radius, psi + h) - surface_on_line(offset, e.radius, psi - h)) / (2.0 * h);
         input.start_velocity = dx * self.spindle_speed;
-        planner.plan(&input).map_err(|x| x.to_string())
+        planner.replan_start(&input, &first).map_err(|x| x.to_string())
     }
 
     /// The part's form error where the outline faces table direction `at`, m: from the form

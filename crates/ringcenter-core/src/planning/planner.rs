@@ -63,17 +63,30 @@ pub struct FullPlan {
 
 impl Planner {
     pub fn plan(&self, input: &PlanInput) -> Result<FullPlan, PlanningError> {
+        self.plan_reusing(input, None)
+    }
+
+    /// The same plan for an input that differs from `previous`'s only in the push's start
+    /// (the following velocity): its velocity and free-slide compensation, the costly part
+    /// (a model-predictive search over simulated pushes), are kept.
+    pub fn replan_start(&self, input: &PlanInput, previous: &FullPlan) -> Result<FullPlan, PlanningError> {
+        self.plan_reusing(input, Some(previous))
+    }
+
+    fn plan_reusing(&self, input: &PlanInput, previous: Option<&FullPlan>) -> Result<FullPlan, PlanningError> {
         let d = finite("offset", input.offset)?;
         let p = finite("adaptation", input.adaptation)?;
-        let velocity = match input.fixed_velocity {
-            Some(v) => VelocityPlan { velocity: positive("fixed_velocity", v)?, move_distance: d, pushes: 1, capped: false },
-            None => self.energy.plan(d)?,
+        let velocity = match (previous, input.fixed_velocity) {
+            (Some(prev), _) => prev.velocity,
+            (None, Some(v)) => VelocityPlan { velocity: positive("fixed_velocity", v)?, move_distance: d, pushes: 1, capped: false },
+            (None, None) => self.energy.plan(d)?,
         };
         let response = positive("response", input.response)?;
         let asked = velocity.move_distance / response;
-        let compensation = match &self.reaction {
-            Some(r) => Some(landing(r, asked, velocity.velocity, self.moves.accel, &self.compensation)?),
-            None => None,
+        let compensation = match (previous, &self.reaction) {
+            (Some(prev), _) => prev.compensation,
+            (None, Some(r)) => Some(landing(r, asked, velocity.velocity, self.moves.accel, &self.compensation)?),
+            (None, None) => None,
         };
         let push_velocity = compensation.map_or(velocity.velocity, |c| c.velocity);
         let shortening = (d - asked) + compensation.map_or(0.0, |c| c.shortening) - p;
