@@ -278,14 +278,14 @@ mod tests {
         let mut b = Adaptation::new(AdaptationConfig { learn_below: 300e-6, ..AdaptationConfig::THESIS }, true).unwrap();
         b.begin_cycle(c(2e-3, 0.0));
         b.push_made(c(2e-3, 0.0), 2e-3).unwrap();
-        let e = b.model_after_push(c(0.5e-3, 3.14159), 0.0).unwrap();
+        let e = b.model_after_push(c(0.5e-3, std::f64::consts::PI), 0.0).unwrap();
         assert!(matches!(e, AdaptationEvent::Stroke { learned: false, .. }), "{e:?}");
         assert_eq!(b.p(), 0.0);
         // With a response gain the long push teaches how far the part really goes.
         let mut r = Adaptation::new(AdaptationConfig { learn_below: 300e-6, response_gain: 1.0, ..AdaptationConfig::THESIS }, true).unwrap();
         r.begin_cycle(c(2e-3, 0.0));
         r.push_made(c(2e-3, 0.0), 2e-3).unwrap();
-        let e = r.model_after_push(c(0.5e-3, 3.14159), 0.0).unwrap();
+        let e = r.model_after_push(c(0.5e-3, std::f64::consts::PI), 0.0).unwrap();
         assert!(matches!(e, AdaptationEvent::Response { .. }), "{e:?}");
         assert!((r.response() - 1.25).abs() < 1e-9 && r.p() == 0.0, "{}", r.response());
         let off = Adaptation::new(AdaptationConfig::THESIS, false).unwrap();

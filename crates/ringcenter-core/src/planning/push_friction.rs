@@ -310,7 +310,7 @@ mod tests {
         let d = turning_table_slide(&p, 2e-3, &o);
         assert!((d - 2e-3).abs() < 2e-6, "{d}");
         assert_eq!(turning_table_slide(&p, 2e-3, &PushObservation { table_rate: 0.0, ..o }), 2e-3);
-        let fast = turning_table_slide(&p, 2e-3, &PushObservation { table_rate: 6.28, ..o });
+        let fast = turning_table_slide(&p, 2e-3, &PushObservation { table_rate: std::f64::consts::TAU, ..o });
         assert!(fast < 2e-3 && fast > 1e-3, "{fast}");
     }
 }
