@@ -154,6 +154,11 @@ impl PartPreset {
     pub fn mu_kinetic(&self) -> f64 {
         self.mu_kinetic.unwrap_or(Self::DEFAULT_KINETIC_RATIO * self.mu_static)
     }
+    /// The default viscous coefficient for a part of `mass_kg`, N s/m (scaled with the load
+    /// from 0.1 N s/mm per 18.9 kg): what a controller assumes when it does not know the part's.
+    pub fn default_viscous_n_s_per_m(mass_kg: f64) -> f64 {
+        Self::DEFAULT_VISCOUS_N_S_PER_MM * 1e3 * mass_kg / Self::DEFAULT_VISCOUS_REFERENCE_KG
+    }
     /// Viscous friction coefficient, N s/m.
     pub fn viscous_n_s_per_m(&self) -> f64 {
         self.viscous_n_s_per_mm

@@ -157,6 +157,19 @@ pub struct StationPreset {
     pub physics: PhysicsPreset,
 }
 
+impl ProbePreset {
+    /// Gauging force with the plunger out by `extension_mm`, N: the spring's linear rise from 0
+    /// at full extension to `max_force_n` fully pushed in.
+    pub fn gauging_force_n(&self, extension_mm: f64) -> f64 {
+        self.max_force_n * (1.0 - extension_mm / self.stroke_mm)
+    }
+    /// Gauging force with the tip flush with the pusher face, N: what presses on a part the
+    /// pusher has just left.
+    pub fn force_at_face_n(&self) -> f64 {
+        self.gauging_force_n(self.face_extension_mm)
+    }
+}
+
 impl StationPreset {
     pub fn parse(text: &str, source: &str) -> Result<Self, PresetError> {
         let s: StationPreset = toml::from_str(text).map_err(|e| PresetError::toml(text, source, &e))?;

@@ -102,10 +102,10 @@ fn bandstop_planner_band_steadies_the_heavy_push() {
         mass: p.mass_kg,
         mu_static: 0.15,
         mu_kinetic: 0.75 * 0.15,
-        viscous: PartPreset::DEFAULT_VISCOUS_N_S_PER_MM * 1e3 * p.mass_kg / PartPreset::DEFAULT_VISCOUS_REFERENCE_KG,
+        viscous: PartPreset::default_viscous_n_s_per_m(p.mass_kg),
         stiffness: s.pusher.stiffness_n_per_mm * 1e3,
         damping: s.pusher.damping_n_s_per_mm * 1e3,
-        bias_force: s.probe.max_force_n * (1.0 - s.probe.face_extension_mm / s.probe.stroke_mm),
+        bias_force: s.probe.force_at_face_n(),
         slide: None,
     };
     let f = ReactionTable::build(&nominal, &TableConfig::DEFAULT).unwrap().resonance().unwrap();

@@ -33,11 +33,10 @@ fn estimator() -> FrictionEstimator {
         mass: p.mass_kg,
         mu_static: NOMINAL_MU,
         mu_kinetic: 0.75 * NOMINAL_MU,
-        viscous: PartPreset::DEFAULT_VISCOUS_N_S_PER_MM * 1e3 * p.mass_kg
-            / PartPreset::DEFAULT_VISCOUS_REFERENCE_KG,
+        viscous: PartPreset::default_viscous_n_s_per_m(p.mass_kg),
         stiffness: s.pusher.stiffness_n_per_mm * 1e3,
         damping: s.pusher.damping_n_s_per_mm * 1e3,
-        bias_force: s.probe.max_force_n * (1.0 - s.probe.face_extension_mm / s.probe.stroke_mm),
+        bias_force: s.probe.force_at_face_n(),
         slide: Some(ServoSlide::triple_pole(s.slide.moving_mass_kg, s.slide.stiffness_bandwidth_hz, s.slide.servo_rate_hz).unwrap()),
     };
     let mu: Vec<f64> = (0..12)

@@ -333,12 +333,12 @@ impl CycleConfig {
                 mu_static: mu,
                 mu_kinetic: 0.75 * mu,
                 // The preset default (0.1 N s/mm per 18.9 kg), not the part's true value.
-                viscous: PartPreset::DEFAULT_VISCOUS_N_S_PER_MM * 1e3 * part.mass_kg / PartPreset::DEFAULT_VISCOUS_REFERENCE_KG,
+                viscous: PartPreset::default_viscous_n_s_per_m(part.mass_kg),
                 stiffness: station.pusher.stiffness_n_per_mm * 1e3,
                 damping: station.pusher.damping_n_s_per_mm * 1e3,
                 // The probe, collapsed to the pusher face, presses on the part with nearly its
                 // full gauging force while the part slides free after a push.
-                bias_force: station.probe.max_force_n * (1.0 - station.probe.face_extension_mm / station.probe.stroke_mm),
+                bias_force: station.probe.force_at_face_n(),
                 slide: None,
             },
             slide_loop: ServoSlide::triple_pole(station.slide.moving_mass_kg, station.slide.stiffness_bandwidth_hz, station.slide.servo_rate_hz).ok(),

@@ -922,7 +922,7 @@ impl Cycle {
             // distance rule but must not slow the push back into the staircase.
             planner.compensation.velocity = false;
         }
-        let mut input = PlanInput {
+        let input = PlanInput {
             offset: e.offset,
             direction: e.direction,
             // The pusher meets the part where the probe saw it at theta = phi: its local
@@ -938,12 +938,18 @@ impl Cycle {
             // Long pushes are scaled by the part's measured response; short ones learn P.
             response: if e.offset > self.cfg.adaptation_config.learn_below { self.adaptation.response() } else { 1.0 },
         };
+        self.plan_with_start_velocity(&planner, input, e.offset, e.radius)
+    }
+
+    /// Plan `input` once with the slide at rest, then again with the velocity the following
+    /// slide will have when the push starts: the surface on the line at world angle psi is
+    /// x(psi) and moves at dx/dpsi * dpsi/dt with dpsi/dt = -w, i.e. toward the axis at
+    /// dx/dpsi * w. `offset` and `radius` are the circle the pusher meets.
+    fn plan_with_start_velocity(&self, planner: &Planner, mut input: PlanInput, offset: f64, radius: f64) -> Result<FullPlan, String> {
         let first = planner.plan(&input).map_err(|x| x.to_string())?;
-        // Surface on the line at world angle psi: x(psi); it moves at dx/dpsi * dpsi/dt with
-        // dpsi/dt = -w, i.e. toward the axis at dx/dpsi * w.
         let psi = first.push.lead_angle;
         let h = 1e-6;
-        let dx = (surface_on_line(e.offset, e.radius, psi + h) - surface_on_line(e.offset, e.radius, psi - h)) / (2.0 * h);
+        let dx = (surface_on_line(offset, radius, psi + h) - surface_on_line(offset, radius, psi - h)) / (2.0 * h);
         input.start_velocity = dx * self.spindle_speed;
         planner.replan_start(&input, &first).map_err(|x| x.to_string())
     }
@@ -967,7 +973,7 @@ impl Cycle {
         planner.moves.safety_gap = self.cfg.safety_gap_min;
         let direction = e.direction + beta;
         let offset = (e.offset * beta.cos()).max(0.0);
-        let mut input = PlanInput {
+        let input = PlanInput {
             offset,
             direction,
             radius: e.radius + self.form_residual(e, direction),
@@ -978,12 +984,7 @@ impl Cycle {
             fixed_velocity: Some(q.velocity),
             response: 1.0,
         };
-        let first = planner.plan(&input).map_err(|x| x.to_string())?;
-        let psi = first.push.lead_angle;
-        let h = 1e-6;
-        let dx = (surface_on_line(offset, e.radius, psi + h) - surface_on_line(offset, e.radius, psi - h)) / (2.0 * h);
-        input.start_velocity = dx * self.spindle_speed;
-        planner.replan_start(&input, &first).map_err(|x| x.to_string())
+        self.plan_with_start_velocity(&planner, input, offset, e.radius)
     }
 
     /// The part's form error where the outline faces table direction `at`, m: from the form

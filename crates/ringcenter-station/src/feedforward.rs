@@ -22,9 +22,8 @@ pub struct Feedforward {
 /// the force at the following set point and the controller's nominal friction and range (not
 /// the part's truth). The radii read that much short; the record adds it back.
 pub fn probe_deflection(cfg: &crate::CycleConfig, station: &ringcenter_presets::StationPreset, presliding_range: f64) -> f64 {
-    let stroke = station.probe.stroke_mm * 1e-3;
-    let force = station.probe.max_force_n * (stroke - cfg.follow_set_point) / stroke;
-    let breakaway = cfg.mu_static * cfg.part_mass * 9.80665;
+    let force = station.probe.gauging_force_n(cfg.follow_set_point * 1e3);
+    let breakaway = cfg.mu_static * cfg.part_mass * ringcenter_core::planning::G;
     (force / breakaway).min(1.0) * presliding_range
 }
 
