@@ -101,8 +101,8 @@ pub struct Cycle {
     awaiting_judgement: Option<(usize, Estimate, f64, bool, f64)>,
     /// The smallest move a breakaway makes, as learnt (see `CycleConfig::min_move`).
     min_move: Option<f64>,
-    /// The heavy part's stick-slip quantum as learnt, m, and how many were seen.
-    quantum: Option<(f64, usize)>,
+    /// The heavy part's stick-slip quantum as learnt, m (the median of `quantum_seen`).
+    quantum: Option<f64>,
     /// The quantum's first guess and every sighting, sorted: the quantum planned with is their
     /// median, so one move that was not a quantum (a partial slip judged as one) cannot drag
     /// every later plan off, as a running mean did (one cycle's fell to 18 um from 35).
@@ -198,7 +198,7 @@ impl Cycle {
             planned: None,
             awaiting_judgement: None,
             min_move: cfg.min_move,
-            quantum: cfg.quantum.map(|q| (q.initial, 0)),
+            quantum: cfg.quantum.map(|q| q.initial),
             quantum_seen: {
                 let mut v = Vec::with_capacity(cfg.max_pushes + 1);
                 v.extend(cfg.quantum.map(|q| q.initial));
@@ -395,10 +395,10 @@ impl Cycle {
                     self.on_model(t, station, false);
                 }
                 // The window keeps filling while the table turns to the push angle: decide
-                // again on each fresher model (centred now? a better plan?).
-                // Every `replan_every` of turn, not on every 5 deg model: a plan with its
-                // model-predictive compensation costs up to milliseconds on a light part
-                // (its free slide under the probe's force is long to simulate).
+                // again (centred now? a better plan?) every `replan_every` of turn, not on
+                // every 5 deg model: a plan with its model-predictive compensation costs up to
+                // milliseconds on a light part (its free slide under the probe's force is long
+                // to simulate).
                 if self.phase == Phase::WaitPushAngle && self.fresh && self.cfg.replan_while_waiting {
                     self.fresh = false;
                     if self.replanned_at.is_nan() {
@@ -688,7 +688,8 @@ impl Cycle {
                      against the probe's {probe:.2} N at the pusher face (that needs mu_k above {:.3}){}",
                     before.offset * 1e3,
                     e.offset * 1e3,
-                    if self.thrown_across >= 3 { format!(", the {} push in a row to throw it across the centre", ordinal(self.thrown_across)) } else { String::new() },
+                    // It fires on the third, so the count is always that.
+                    if self.thrown_across >= 3 { ", the 3rd push in a row to throw it across the centre" } else { "" },
                     self.cfg.mu_static,
                     if self.cfg.friction_estimation { "" } else { " (live friction estimation, off here, learns it from the pushes)" },
                     probe / mg,
@@ -700,11 +701,11 @@ impl Cycle {
             // A push that broke the part loose and threw it further than asked by more than
             // the tolerance shows the smallest move: learn it up (never down).
             let moved = mv[0].hypot(mv[1]);
-            if let (true, Some((q, n)), Some(qp)) = (quantum, self.quantum, self.cfg.quantum) {
+            if let (true, Some(q), Some(qp)) = (quantum, self.quantum, self.cfg.quantum) {
                 // A quantum push that moved the part by something like a quantum measures it.
                 if moved > 0.5 * q && moved < 1.6 * q {
                     insert_sorted(&mut self.quantum_seen, moved);
-                    self.quantum = Some((median_near(&self.quantum_seen, q), n + 1));
+                    self.quantum = Some(median_near(&self.quantum_seen, q));
                     // Judged against the direction it was aimed at, so this is the steady
                     // turn alone, whatever correction that aim already carried; only from a
                     // clean one-quantum move.
@@ -770,7 +771,7 @@ impl Cycle {
             return;
         }
         let mut arc_needed = if self.window_corrected { self.cfg.corrected_min_arc } else { TAU };
-        if let (Some(qp), Some((q, _))) = (self.cfg.quantum, self.quantum) {
+        if let (Some(qp), Some(q)) = (self.cfg.quantum, self.quantum) {
             // Below a quantum the next push throws the part a quantum out again: from just
             // outside the tolerance, see the whole turn first (see `QuantumPush::confirm_margin`).
             if e.offset < self.cfg.tolerance + qp.confirm_margin && e.offset < 2.0 * q - self.cfg.tolerance {
@@ -816,7 +817,7 @@ impl Cycle {
         // lands one quantum from it (d^2 + q^2 - 2 d q cos beta = q^2), or at it when the
         // offset is a quantum already.
         let quantum_beta = match (self.cfg.quantum, self.quantum) {
-            (Some(_), Some((q, _))) if e.offset < 2.0 * q - self.cfg.tolerance => {
+            (Some(_), Some(q)) if e.offset < 2.0 * q - self.cfg.tolerance => {
                 // Straight at the centre when the offset is a quantum to within the quantum's
                 // own scatter (about a tenth of it): aimed off, a push from there lands about
                 // a quantum off again, and the cycle can circle at one quantum for minutes.
@@ -1202,13 +1203,3 @@ fn median_near(v: &[f64], prior: f64) -> f64 {
     }
 }
 
-/// "3rd", "4th", ... for fault messages.
-fn ordinal(n: usize) -> String {
-    let suffix = match (n % 10, n % 100) {
-        (1, r) if r != 11 => "st",
-        (2, r) if r != 12 => "nd",
-        (3, r) if r != 13 => "rd",
-        _ => "th",
-    };
-    format!("{n}{suffix}")
-}
