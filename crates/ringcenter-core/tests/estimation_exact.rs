@@ -5,6 +5,8 @@ mod estimation_support;
 use estimation_support::*;
 
 use proptest::prelude::*;
+
+mod proptest_seed;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use ringcenter_core::geometry::correction::{self, corrected_radius, error_map};
@@ -100,7 +102,7 @@ fn noisy_circle(seed: u64, n: usize, d: f64, phi: f64) -> Vec<(f64, f64)> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(24))]
+    #![proptest_config(proptest_seed::seeded(Some(24)))]
 
     #[test]
     fn rotating_the_data_rotates_phi(seed in 0u64..1000, rot in -3.0f64..3.0) {

@@ -6,6 +6,8 @@ use ringcenter_core::planning::push::*;
 use ringcenter_core::planning::PlanningError;
 use std::f64::consts::PI;
 
+mod proptest_seed;
+
 const RPM: f64 = 2.0 * PI / 60.0;
 
 fn request(d: f64, r: f64, w: f64, v: f64) -> PushRequest {
@@ -66,7 +68,29 @@ fn shaping_lag_adds_to_the_lead() {
     assert!((b.lead_angle - req.theta_rate * (b.total_time + 0.05574)).abs() < 1e-12);
 }
 
+/// A case the property test found (CI, 2026-12): a slow push on a fast table whose
+/// commanded distance changes sign within a turn. t7 then has a V-shaped minimum between the
+/// bracket's samples, and the bracket used to miss it.
+#[test]
+fn lead_converges_where_the_move_time_has_a_corner() {
+    let req = PushRequest {
+        offset: 0.016596,
+        direction: 0.3,
+        radius: 0.086224,
+        gap: 0.139e-3,
+        theta_rate: 52.856 * RPM,
+        push_velocity: 1007.68 / 60e3,
+        start_velocity: -0.002726,
+        shortening: 0.7341 * 0.016596,
+        extra_lag: 0.05701,
+        free_slide: 0.0,
+    };
+    let p = plan_push(&req, &MoveParams::THESIS).unwrap();
+    assert!((p.lead_angle - req.theta_rate * (p.total_time + req.extra_lag)).abs() < 1e-9 * p.lead_angle.abs().max(1.0));
+}
+
 proptest! {
+    #![proptest_config(proptest_seed::seeded(None))]
     #[test]
     fn plan_is_a_consistent_fixed_point(
         d in 0.0f64..20e-3,
@@ -106,3 +130,4 @@ proptest! {
         }
     }
 }
+

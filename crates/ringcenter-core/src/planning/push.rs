@@ -213,10 +213,25 @@ pub fn plan_push(req: &PushRequest, mv: &MoveParams) -> Result<PushPlan, Plannin
             lo = lo.min(x);
             hi = hi.max(x);
         }
-        // Widen by a hair so the sampled extremes bracket the true ones.
-        let pad = 1e-6 * (hi - lo).max(1e-9);
-        let (mut lo, mut hi) = (lo - pad, hi + pad);
+        // The sampled extremes may miss a sharp corner of g (where the commanded distance
+        // changes sign, t7 has a V-shaped minimum between samples): widen each end until it
+        // brackets. Any lo at or below the true minimum of g has h(lo) <= 0 (and any hi at or
+        // above the maximum h(hi) >= 0), and g is bounded, so the doubling ends.
         let h = |x: f64| x - g(x);
+        let mut pad = 1e-6 * (hi - lo).max(1e-9);
+        let (mut lo, mut hi) = (lo - pad, hi + pad);
+        for _ in 0..60 {
+            if h(lo) <= 0.0 && h(hi) >= 0.0 {
+                break;
+            }
+            pad *= 2.0;
+            if h(lo) > 0.0 {
+                lo -= pad;
+            }
+            if h(hi) < 0.0 {
+                hi += pad;
+            }
+        }
         if h(lo) > 0.0 || h(hi) < 0.0 {
             return Err(PlanningError::LeadNotConverged { iterations, change });
         }
