@@ -3,7 +3,8 @@
 //! EST=0 turns live friction estimation off, FORCE=1 adds the sampled peak force to it,
 //! SERVO_HZ sets the servo rate, SEED the batch seed; VERBOSE=1 prints each push's estimate,
 //! PUSHES=1 each push planned and judged; BANDSTOP=0|1 sets shaping, SECOND=0 turns off the
-//! second revolution at the limit, NORUNAWAY=1 lets cycles push on to the timeout (as the
+//! second revolution at the limit, BELIEF=F tells the controller the true friction
+//! (the nominal times F; the bound a perfect estimate reaches), NORUNAWAY=1 lets cycles push on to the timeout (as the
 //! robustness test does).
 use ringcenter_presets::*;
 use ringcenter_runner::run::*;
@@ -31,6 +32,13 @@ fn main() {
     }
     if env("NORUNAWAY").is_some() {
         config.runaway_growth = f64::INFINITY;
+    }
+    if let Some(b) = env("BELIEF") {
+        // The controller told the true friction (BELIEF = its factor on the nominal): the bound
+        // a perfect estimate would reach. Live estimation should be off with it (EST=0).
+        config.reaction = config.reaction.with_mu_static(config.reaction.mu_static * b);
+        config.mu_static *= b;
+        config.mu_kinetic *= b;
     }
     if let Some(hz) = env("SERVO_HZ") {
         config.servo_rate = hz;

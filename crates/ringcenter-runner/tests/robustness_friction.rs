@@ -1,10 +1,11 @@
 //! Robustness to the true friction (issue 5): the controller keeps its nominal mu_s 0.15 while
 //! the twin's part has its preset friction scaled by 0.6 or 1.4 (mu_k with it). With live
 //! friction estimation every cycle should centre and need fewer pushes than without it.
-//! Measured on 6-cycle batches (`examples/robust.rs`, seed 5: the same cycles), with the
+//! Measured on seeded batches of 3 to 24 cycles (`examples/robust.rs`, seed 5: the same cycles), with the
 //! estimate inverting the nominal model on the slide's servo loop and the turning table
 //! (docs/planning.md, "Live friction estimation in the cycle"): part 4 at 0.6 and part 1 at
-//! 1.4 meet that; the other bands are ignored below with their figures and reasons.
+//! 1.4 meet that; part 4 at 1.4 and part 1 at 0.6 do not and are ignored below with their
+//! figures and reasons.
 
 use ringcenter_presets::{load_part, load_station, PartPreset};
 use ringcenter_runner::run::{random_offset, run_cycle, RunSpec};
@@ -48,29 +49,29 @@ fn heavy_part_friction_40_percent_low() {
     gate("thesis-part-4", 0.6, 3);
 }
 
-/// Not met with shaping on by default (docs/cycle.md, "Making the endgame sure"): on the
-/// merged code these 6 cycles centre either way, with 10.0 pushes off and 10.7 on. Before:
-/// plain pushes, off 6/6 centred with 11.5 pushes, on 6/6 with 10.3. Shaped, on the code
-/// before the endgame work too, 5/6 (one endgame timeout). Over 24 cycles (`robust
-/// thesis-part-4 24 1.4`, NORUNAWAY=1, EST=1): before, plain 24/24 and shaped 20/24; now,
-/// plain 22/24 and shaped 19/24, every miss an endgame timeout with the centre-aimed
-/// quantum landing 2-6 um off: at 1.4 x mu the 40 um travel is near the breakaway, off the
-/// quantum's plateau, so its move scatters. Six cycles of this are a coin toss either way.
+/// Not met (docs/cycle.md, "Part 4 at +40 % friction"). 24 cycles (`robust thesis-part-4 24
+/// 1.4`, NORUNAWAY=1): estimation off 20/24 centred with 10.04 pushes, on 20/24 with 10.29;
+/// every miss an endgame timeout. Six cycles (this test): off 6/6 with 10.00, on 6/6 with
+/// 10.67. The bound a perfect estimate reaches (the controller told the true friction,
+/// BELIEF=1.4 EST=0): 22/24 with 8.58 pushes, but 5/6 with 11.00 on these six, so six cycles
+/// cannot show it. Part 4's per-push estimates are what fails: the estimate's model of a cycle's
+/// push misses its free slide by 1.5-2.2x on fast pushes (>= 2000 mm/min, at 60 rpm and
+/// 10 mm off the axis; on a still table the same model is within 4 % of the twin) and knows
+/// nothing of the shaped profile, so at the true 0.15 single estimates run from 0.06 to 0.5.
 #[test]
 #[ignore]
 fn heavy_part_friction_40_percent_high() {
     gate("thesis-part-4", 1.4, 6);
 }
 
-/// Not met: 6/6 centred either way with 6.50 pushes both. The estimates are good (-7.8 %
-/// median against the true 0.21) but come from the first two or three pushes only (pushes
-/// under 300 um teach nothing), and the planning mean, the nominal counted as one estimate,
-/// reaches 0.18 by the time the remaining pushes are the small ones, whose count friction
-/// hardly decides. (Before the 0.14 N follow set point: off 7.67, on 6.33 pushes.)
+/// 24 cycles: estimation off 24/24 centred with 7.25 pushes, on 24/24 with 5.96 (the bound a
+/// perfect estimate reaches, BELIEF=1.4 EST=0 in `examples/robust.rs`: 5.92). The estimates
+/// run -4.5 % (median; 10-90 %: -10.4 / +3.5 %) against the true 0.21, and the first push's
+/// already moves the plan off the nominal. (Session 2's code, before the 0.14 N follow set
+/// point and the re-planning while waiting: 6.50 pushes both ways on the first six.)
 #[test]
-#[ignore]
 fn light_part_friction_40_percent_high() {
-    gate("thesis-part-1", 1.4, 6);
+    gate("thesis-part-1", 1.4, 24);
 }
 
 /// Not met, and not possible on this station: at mu_k 0.068 the part's kinetic friction
