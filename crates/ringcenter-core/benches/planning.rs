@@ -56,7 +56,7 @@ fn benches(c: &mut Criterion) {
     g.bench_function("reaction_table_servo_0_8kg", |b| b.iter(|| ReactionTable::build(&light_servo, &TableConfig::DEFAULT).unwrap()));
     g.bench_function("friction_estimator_servo_18_9kg", |b| b.iter(|| FrictionEstimator::build(&servo, &mus, &vs, &TableConfig::DEFAULT).unwrap()));
     // One cycle push's estimate (the modelling task's work after a judged push).
-    let obs = PushObservation { velocity: mm_per_min(1500.0), travel: 1e-3, decel: 2.56, peak_force: None, free_slide: Some(300e-6), table_rate: 3.0, offset: 1.2e-3 };
+    let obs = PushObservation { velocity: mm_per_min(1500.0), travel: 1e-3, decel: 2.56, peak_force: None, free_slide: Some(300e-6), table_rate: 3.0, offset: 1.2e-3, profile: None };
     let servo_bias = ReactionParams { bias_force: 0.686, ..servo };
     g.bench_function("push_estimate_servo_18_9kg", |b| b.iter(|| estimate_push(&servo_bias, black_box(&obs)).unwrap()));
     g.finish();

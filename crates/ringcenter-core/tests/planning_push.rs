@@ -131,3 +131,59 @@ proptest! {
     }
 }
 
+
+#[test]
+fn the_part_comes_toward_the_pusher_at_contact_on_a_turning_table() {
+    // Still table: the faces close at the slide's speed.
+    let still = plan_push(&request(10e-3, 0.0895, 0.0, 4856.0 / 60e3), &MoveParams::THESIS).unwrap();
+    assert_eq!(still.contact_closing_velocity, still.contact_velocity);
+    // 60 rpm, 10 mm off: the lead starts the push before the centre reaches the line, so the
+    // surface is still coming out toward the pusher; the extra closing speed is the rate of the
+    // surface on the probe line at contact (to the (d / R)^2 that separates the material's
+    // motion along the normal from the geometric point's), either way the table turns.
+    for w in [60.0 * RPM, -60.0 * RPM] {
+        let req = request(10e-3, 0.0895, w, 4856.0 / 60e3);
+        let p = plan_push(&req, &MoveParams::THESIS).unwrap();
+        let (t, vc, vcl) = (p.contact_time.unwrap(), p.contact_velocity.unwrap(), p.contact_closing_velocity.unwrap());
+        let x = |t: f64| surface_on_line(req.offset, req.radius, p.lead_angle - w * t);
+        let rate = (x(t + 1e-6) - x(t - 1e-6)) / 2e-6;
+        assert!(rate > 0.01, "the surface comes toward the pusher at {rate} m/s");
+        assert!(((vcl - vc) / rate - 1.0).abs() < 5e-3, "{} against {rate}", vcl - vc);
+    }
+}
+
+#[test]
+fn the_closing_profile_is_the_slide_move_from_contact_plus_the_tables_approach() {
+    let period = 1e-3;
+    // Still table: the plan's own trapezoid from contact to rest, then 0.
+    let req = request(5e-3, 0.0895, 0.0, 2000.0 / 60e3);
+    let p = plan_push(&req, &MoveParams::THESIS).unwrap();
+    let c = closing_profile(&p, req.offset, req.radius, 0.0, None, period);
+    assert_eq!(*c.last().unwrap(), 0.0);
+    assert!((c[0] - p.contact_velocity.unwrap()).abs() < p.accel * period, "{} vs {:?}", c[0], p.contact_velocity);
+    // Its integral is the travel past contact: to the final target, from where the face met
+    // the surface.
+    let travelled: f64 = c.windows(2).map(|w| 0.5 * period * (w[0] + w[1])).sum();
+    let contact_face = p.jump_in_target - {
+        let fine = ringcenter_core::motion::Trapezoid::new(0.0, 0.0, p.fine_distance, p.push_velocity, p.accel);
+        fine.sample(p.contact_time.unwrap() - p.rough_time - p.pause_time).0
+    };
+    assert!((travelled - (contact_face - p.final_target)).abs() < 2.0 * p.push_velocity * period, "{travelled} vs {}", contact_face - p.final_target);
+    // 60 rpm, 10 mm off: it starts at the closing speed and runs above the slide's own speed
+    // while the centre is still coming to the line.
+    let w = 60.0 * RPM;
+    let req = request(10e-3, 0.0895, w, 4856.0 / 60e3);
+    let p = plan_push(&req, &MoveParams::THESIS).unwrap();
+    let c = closing_profile(&p, req.offset, req.radius, w, None, period);
+    let own = closing_profile(&p, req.offset, req.radius, 0.0, None, period);
+    assert!((c[0] - p.contact_closing_velocity.unwrap()).abs() < 0.02 * c[0], "{} vs {:?}", c[0], p.contact_closing_velocity);
+    assert_eq!(c.len(), own.len());
+    assert!(c[0] > own[0] + 0.02 && c[..c.len() - 1].iter().zip(&own).all(|(a, b)| a > b));
+    // The same move given as a stream of the slide's speeds from the controlled move's start
+    // gives the same profile.
+    let fine = ringcenter_core::motion::Trapezoid::new(0.0, 0.0, p.fine_distance, p.push_velocity, p.accel);
+    let stream: Vec<f64> = (0..=(fine.duration() / period).ceil() as usize + 1).map(|k| fine.sample(k as f64 * period).1).collect();
+    let from_stream = closing_profile(&p, req.offset, req.radius, w, Some(&stream), period);
+    assert!(from_stream.len().abs_diff(c.len()) <= 1);
+    assert!(from_stream.iter().zip(&c).all(|(a, b)| (a - b).abs() < 1e-12));
+}

@@ -30,6 +30,9 @@ fn main() {
         config.bandstop = v != "0";
     }
     config.runaway_growth = f64::INFINITY;
+    if let Ok(hz) = std::env::var("SERVO_HZ") {
+        config.servo_rate = hz.parse().unwrap();
+    }
     let (offset, direction) = random_offset(seed, 1e-3, 20e-3);
     let opt = SimOptions { seed, part_centre: [offset * direction.cos(), offset * direction.sin()], ..SimOptions::default() };
     let mut sim = SimStation::new(&station, &truth, &opt);
@@ -53,7 +56,8 @@ fn main() {
             let o = s.oracle();
             let (sn, cs) = o.table_angle.sin_cos();
             let c = o.part_centre;
-            let w = [c[0] * cs - c[1] * sn, c[0] * sn + c[1] * cs];
+            // Table -> world is a rotation by -theta (the table turns clockwise as theta grows).
+            let w = [c[0] * cs + c[1] * sn, -c[0] * sn + c[1] * cs];
             let sp = o.part_velocity[0].hypot(o.part_velocity[1]);
             traces.last_mut().unwrap().1.push([o.time, o.slide_position, o.slide_velocity, w[0], w[1], o.contact_force, sp, o.spindle_speed]);
         }
@@ -79,6 +83,11 @@ fn main() {
         let push_travel = (tr[c0][1] - tr[stop][1]).abs();
         let part_move = (tr[rest][3] - tr[c0][3]).hypot(tr[rest][4] - tr[c0][4]);
         let Some(p) = plan else { continue };
+        // The centre's world angle at contact, and the speed its surface on the probe line comes
+        // toward the pusher with (d w sin psi: the runout's rate).
+        let psi = tr[c0 - 1][4].atan2(tr[c0 - 1][3]);
+        let dc = tr[c0 - 1][3].hypot(tr[c0 - 1][4]);
+        println!("push {n}: centre at {:.1} deg at contact, surface coming at {:.1} mm/s (pusher {:.1} mm/s)", psi.to_degrees(), dc * tr[c0][7] * psi.sin() * 1e3, tr[c0 - 1][2].abs() * 1e3);
         if std::env::var("TRACE").is_ok() {
             for r in &tr[c0.saturating_sub(3)..(rest + 3).min(tr.len())] {
                 println!("   t {:.3} slide {:9.1} um v {:7.1} mm/s part world ({:9.1}, {:9.1}) um F {:7.1} N part speed {:6.1} mm/s spindle {:.2} rad/s", r[0], r[1] * 1e6, r[2] * 1e3, r[3] * 1e6, r[4] * 1e6, r[5], r[6] * 1e3, r[7]);
@@ -101,7 +110,7 @@ fn main() {
             // The travel the estimate assumed: it measured free_slide = moved - travel.
             let moved_true = part_move;
             let travel = moved_true - f.free_slide;
-            let obs = PushObservation { velocity: f.velocity, travel, decel: config.moves.accel, peak_force: None, free_slide: None, table_rate: tr[c0][7], offset: p.offset };
+            let obs = PushObservation { velocity: f.velocity, travel, decel: config.moves.accel, peak_force: None, free_slide: None, table_rate: tr[c0][7], offset: p.offset, profile: None };
             let path = FinitePush { velocity: f.velocity, travel, decel: config.moves.accel };
             let out = simulate(&model, &path, path.end_time() + 1.0, None, Some(path.end_time())).unwrap();
             let still = (out.final_position - travel).max(0.0);

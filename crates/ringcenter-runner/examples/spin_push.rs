@@ -16,7 +16,11 @@ fn main() {
     let gap: f64 = a[4].parse::<f64>().unwrap() * 1e-3;
     let rpm: f64 = a[5].parse().unwrap();
     let station = load_station("thesis-prototype").unwrap();
-    let opt = SimOptions { seed: 1, part_centre: [0.0, 0.0], ..SimOptions::default() };
+    // OFFSET_MM puts the centre that far off the axis; the push then starts when the centre is
+    // LEAD rad (default 0.18) before the probe line, so it meets the part near the line.
+    let d: f64 = std::env::var("OFFSET_MM").map_or(0.0, |s| s.parse().unwrap()) * 1e-3;
+    let lead: f64 = std::env::var("LEAD").map_or(0.18, |s| s.parse().unwrap());
+    let opt = SimOptions { seed: 1, part_centre: [d, 0.0], ..SimOptions::default() };
     let mut sim = SimStation::new(&station, &part, &opt);
     let info = sim.info().clone();
     sim.configure().unwrap();
@@ -25,11 +29,26 @@ fn main() {
     let mut t = sim.time();
     let w = rpm * std::f64::consts::TAU / 60.0;
     sim.command(Command::SpindleSpeed { speed: w, accel: 2.0 }).unwrap();
-    let start = sim.params().part.radius + 0.02e-3 + gap;
+    let start = sim.params().part.radius + d + 0.02e-3 + gap;
     sim.command(Command::SlideMove { target: start, velocity: info.slide_max_velocity, accel: info.slide_max_accel }).unwrap();
     for _ in 0..6000 {
         t += dt;
         sim.advance_to(t).unwrap();
+    }
+    // Wait for the centre to come LEAD before the line (world angle = table-frame angle - theta).
+    let world_angle = |o: &ringcenter_sim::Oracle| (o.part_centre[1].atan2(o.part_centre[0]) - o.table_angle).rem_euclid(std::f64::consts::TAU);
+    if d > 0.0 && w != 0.0 {
+        let mut prev = world_angle(&sim.oracle());
+        loop {
+            t += 1e-4;
+            sim.advance_to(t).unwrap();
+            let a = world_angle(&sim.oracle());
+            let target = lead.rem_euclid(std::f64::consts::TAU);
+            if (prev - target) * (a - target) <= 0.0 && (prev - a).abs() < 1.0 {
+                break;
+            }
+            prev = a;
+        }
     }
     let o = sim.oracle();
     let before = o.part_centre;

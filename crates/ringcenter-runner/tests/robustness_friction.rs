@@ -42,33 +42,33 @@ fn gate(part: &str, factor: f64, n: u64) {
     assert!(on.1 < off.1, "{part} mu x{factor}: fewer pushes with estimation");
 }
 
-/// 3 cycles here, shaping on: off 3/3 centred with 13.7 pushes, on 3/3 with 10.7 (plain pushes
-/// before the endgame work: off 0/3, timeouts after 36 pushes).
+/// 24 cycles, shaping on: estimation off 23/24 centred with 10.71 pushes, on 24/24 with 9.33
+/// (a perfect estimate, BELIEF=0.6 EST=0 in `examples/robust.rs`: 23/24, 7.71). Before the
+/// estimate's model followed the push as it closed on the part (the table's approach, the
+/// shaped stream; docs/cycle.md, "Robustness to the true friction"): on 23/24 with 9.75.
 #[test]
 fn heavy_part_friction_40_percent_low() {
-    gate("thesis-part-4", 0.6, 3);
+    gate("thesis-part-4", 0.6, 24);
 }
 
-/// Not met (docs/cycle.md, "Part 4 at +40 % friction"). 24 cycles (`robust thesis-part-4 24
-/// 1.4`, NORUNAWAY=1): estimation off 20/24 centred with 10.04 pushes, on 20/24 with 10.29;
-/// every miss an endgame timeout. Six cycles (this test): off 6/6 with 10.00, on 6/6 with
-/// 10.67. The bound a perfect estimate reaches (the controller told the true friction,
-/// BELIEF=1.4 EST=0): 22/24 with 8.58 pushes, but 5/6 with 11.00 on these six, so six cycles
-/// cannot show it. Part 4's per-push estimates are what fails: the estimate's model of a cycle's
-/// push misses its free slide by 1.5-2.2x on fast pushes (>= 2000 mm/min, at 60 rpm and
-/// 10 mm off the axis; on a still table the same model is within 4 % of the twin) and knows
-/// nothing of the shaped profile, so at the true 0.15 single estimates run from 0.06 to 0.5.
+/// Not met: over 24 cycles estimation off centres 20 with 10.04 pushes, on 22 with 9.17 (a
+/// perfect estimate: 22/24, 8.58). Fewer pushes, but not every cycle: both misses are endgame
+/// timeouts with the part already inside the tolerance (true 1.03 and 2.06 um) while the
+/// centre-aimed quantum pushes land 2-5 um off, at 1.4x friction near their breakaway
+/// (docs/cycle.md, "Making the endgame sure"). Before the estimate's model followed the push
+/// as it closed on the part: on 20/24 with 10.29 pushes.
 #[test]
 #[ignore]
 fn heavy_part_friction_40_percent_high() {
-    gate("thesis-part-4", 1.4, 6);
+    gate("thesis-part-4", 1.4, 24);
 }
 
-/// 24 cycles: estimation off 24/24 centred with 7.25 pushes, on 24/24 with 5.96 (the bound a
-/// perfect estimate reaches, BELIEF=1.4 EST=0 in `examples/robust.rs`: 5.92). The estimates
-/// run -4.5 % (median; 10-90 %: -10.4 / +3.5 %) against the true 0.21, and the first push's
-/// already moves the plan off the nominal. (Session 2's code, before the 0.14 N follow set
-/// point and the re-planning while waiting: 6.50 pushes both ways on the first six.)
+/// 24 cycles: estimation off 24/24 centred with 7.25 pushes, on 24/24 with 5.62 (a perfect
+/// estimate, BELIEF=1.4 EST=0: 5.92, the spindle rule then also knowing the friction). The
+/// estimates run +1.4 % (median of 12 cycles; 10-90 %: -3.5 / +16.3 %) against the true 0.21.
+/// (Before the estimate's model followed the push as it closed on the part: 5.96; on session
+/// 2's code, before the 0.14 N follow set point and the re-planning while waiting, 6.50 pushes
+/// both ways on the first six.)
 #[test]
 fn light_part_friction_40_percent_high() {
     gate("thesis-part-1", 1.4, 24);

@@ -21,8 +21,8 @@ use ringcenter_core::geometry::{AnyEstimator, Estimate, Estimator};
 use ringcenter_core::planning::adaptation::{Adaptation, Centre};
 use ringcenter_core::planning::compensation::CompensationConfig;
 use ringcenter_core::planning::planner::{FullPlan, PlanInput, Planner};
-use ringcenter_core::planning::push::surface_on_line;
-use ringcenter_core::planning::push_friction::{estimate_push, PushObservation};
+use ringcenter_core::planning::push::{closing_profile, surface_on_line};
+use ringcenter_core::planning::push_friction::{estimate_push, ClosingProfile, PushObservation};
 use ringcenter_core::planning::spindle::SpindleRule;
 use ringcenter_core::planning::velocity::EnergyBalance;
 use ringcenter_hal::{Command, Feedback, HalError, Station, StationInfo};
@@ -114,6 +114,9 @@ pub struct Cycle {
     /// Consecutive pushes that threw the part more than `runaway_growth` past the centre.
     thrown_across: usize,
     last_model_without_push: Option<Estimate>,
+    /// The controlled move's stream as played, slide speed toward the part (empty: the
+    /// trapezoid), for the friction estimate's model of the push.
+    played_stream: Vec<f64>,
     /// A finished push waiting for its judgement to give a friction estimate.
     pending_friction: Option<(usize, PushObservation)>,
     /// Sum and count of this cycle's friction estimates.
@@ -207,6 +210,7 @@ impl Cycle {
             quantum_turns: Vec::with_capacity(cfg.max_pushes),
             thrown_across: 0,
             last_model_without_push: None,
+            played_stream: Vec::new(),
             pending_friction: None,
             friction_sum: (0.0, 0),
             pushes: 0,
@@ -438,6 +442,11 @@ impl Cycle {
                         Some(filter) if p.plan.shaping_lag > 0.0 => shaped_move(filter, &p.plan, slide, &self.info).unwrap_or(trapezoid),
                         _ => trapezoid,
                     };
+                    // What the friction estimate's model of this push will follow.
+                    self.played_stream.clear();
+                    if let Command::SlideStream { velocities } = &cmd {
+                        self.played_stream.extend(velocities.iter().map(|v| -v));
+                    }
                     if self.command(t, station, cmd) {
                         self.enter(t, Phase::ControlledMove);
                     }
@@ -513,6 +522,9 @@ impl Cycle {
         if !(travel > 0.0) {
             return None;
         }
+        let period = self.info.stream_period;
+        let stream = (!self.played_stream.is_empty()).then_some(self.played_stream.as_slice());
+        let speeds = closing_profile(&p.plan.push, p.before.offset, p.before.radius, self.spindle_speed, stream, period);
         let obs = PushObservation {
             velocity: p.plan.push.push_velocity,
             travel,
@@ -521,6 +533,9 @@ impl Cycle {
             free_slide: None,
             table_rate: self.spindle_speed,
             offset: p.before.offset,
+            // The impact and the ride follow the speed the faces close at, the table's turn
+            // included, and a shaped push's stream as played.
+            profile: (speeds.len() >= 2).then_some(ClosingProfile { speeds, period }),
         };
         Some((p.number, obs))
     }

@@ -117,6 +117,13 @@ pub struct PushPlan {
     /// speed then, m/s; `None` if the planned move ends before it reaches the part.
     pub contact_time: Option<f64>,
     pub contact_velocity: Option<f64>,
+    /// The speed the pusher face and the part's surface close at when they touch, m/s: the
+    /// slide speed plus the speed the turning table brings the part's material toward the
+    /// face. The lead starts the push before the centre reaches the probe line, so at contact
+    /// an eccentric part is still coming toward the pusher: at 60 rpm and 10 mm off the axis,
+    /// 30 deg before the line, by 33 mm/s, against an 81 mm/s push. The impact, and what the
+    /// part does after it, follow this speed, not the slide's.
+    pub contact_closing_velocity: Option<f64>,
     pub iterations: usize,
 }
 
@@ -135,6 +142,51 @@ pub fn push_distance(gap: f64, offset: f64, radius: f64, lead_angle: f64) -> f64
 /// Lead correction d_lead of eq. 5.5: d (1 - cos alpha) + R [1 - cos(asin(d sin alpha / R))].
 pub fn lead_distance(offset: f64, radius: f64, lead_angle: f64) -> f64 {
     offset * (1.0 - lead_angle.cos()) + radius * (1.0 - (offset * lead_angle.sin() / radius).asin().cos())
+}
+
+/// The speed (m/s) at which the turning table brings a part's material toward the pusher face
+/// at the probe line, with the centre at world angle `psi`. The part, stuck to the table,
+/// turns rigidly about the axis, so its material at the contact moves along the contact
+/// normal (centre -> contact point on the line) as its centre does: with c = d (cos psi,
+/// sin psi) and dpsi/dt = -w, c' . n = d w sin(psi) x_s / R.
+pub fn table_approach(offset: f64, radius: f64, theta_rate: f64, psi: f64) -> f64 {
+    offset * theta_rate * psi.sin() * surface_on_line(offset, radius, psi) / radius
+}
+
+/// The speed the pusher face closes on the part's material, every `period` s from contact
+/// until the pusher stops (then 0): the slide's speed toward the part plus
+/// [`table_approach`] at each instant. `pusher` is the slide's speed toward the part every
+/// `period` from the start of the controlled move (a shaped stream); `None` takes the plan's
+/// own trapezoid. Contact is where the slide has covered the plan's approach (its travel to
+/// the planned contact). Empty if the plan never reaches the part. This is the path, relative
+/// to the table under the part, that the friction estimate's model of the push follows.
+pub fn closing_profile(plan: &PushPlan, offset: f64, radius: f64, theta_rate: f64, pusher: Option<&[f64]>, period: f64) -> Vec<f64> {
+    let Some(t_contact) = plan.contact_time else { return Vec::new() };
+    let fine_start = plan.rough_time + plan.pause_time;
+    let fine = Trapezoid::new(0.0, 0.0, plan.fine_distance, plan.push_velocity, plan.accel);
+    let approach = fine.sample(t_contact - fine_start).0;
+    let own: Vec<f64>;
+    let speeds = match pusher {
+        Some(p) => p,
+        None => {
+            let n = (fine.duration() / period).ceil() as usize + 1;
+            own = (0..=n).map(|k| fine.sample(k as f64 * period).1).collect();
+            &own
+        }
+    };
+    let mut travelled = 0.0;
+    let mut first = 0;
+    while first + 1 < speeds.len() && travelled < approach {
+        travelled += 0.5 * period * (speeds[first] + speeds[first + 1]);
+        first += 1;
+    }
+    // Up to the pusher's last moving sample (a shaped stream may dip below zero on the way).
+    let end = speeds.iter().rposition(|&v| v != 0.0).map_or(first, |k| (k + 1).max(first));
+    let mut out: Vec<f64> = (first..end)
+        .map(|k| speeds[k] + table_approach(offset, radius, theta_rate, plan.lead_angle - theta_rate * (fine_start + k as f64 * period)))
+        .collect();
+    out.push(0.0);
+    out
 }
 
 /// Plan one push: iterate push distance and lead angle to a fixed point.
@@ -290,6 +342,7 @@ pub fn plan_push(req: &PushRequest, mv: &MoveParams) -> Result<PushPlan, Plannin
         }
     }
     let contact_velocity = contact.map(|t| fine_traj.sample(t - fine_start).1);
+    let contact_closing_velocity = contact.zip(contact_velocity).map(|(t, vc)| vc + table_approach(d, r, w, alpha - w * t));
 
     Ok(PushPlan {
         lead_angle: alpha,
@@ -311,6 +364,7 @@ pub fn plan_push(req: &PushRequest, mv: &MoveParams) -> Result<PushPlan, Plannin
         aim_time: total - back.min(0.5 * t_fine) + lag,
         contact_time: contact,
         contact_velocity,
+        contact_closing_velocity,
         iterations,
     })
 }

@@ -1,12 +1,14 @@
 //! Live friction estimation from one push of the centering cycle (thesis eq. 6.3-6.15,
-//! SEED-NOTES section 5): the planner's reaction model of *that* push (touch velocity, travel
-//! past contact, the slide's deceleration) is swept over mu_s, and the measured peak force and
+//! SEED-NOTES section 5): the planner's reaction model of *that* push (as it closed on the
+//! part: the slide's move from contact, shaped or not, plus the speed the turning table brought
+//! the part toward the pusher, [`ClosingProfile`]; or touching at a velocity, travelling past
+//! contact and stopping at the slide's deceleration) is swept over mu_s, and the measured peak force and
 //! free slide are inverted on the swept curves. The two are combined weighted by their
 //! sensitivity to mu at the estimate, as [`super::friction_estimate`] does (eq. 6.12, 6.15):
 //! w_F = |dF/dmu|, w_d = |dd/dmu| (force range / slide range over the sweep).
 //!
 //! [`super::friction_estimate::FrictionEstimator`] fits constant-velocity pushes (the thesis's
-//! experiment); a cycle's push is a finite trapezoid whose free slide is what the part travels
+//! experiment); a cycle's push is a finite move whose free slide is what the part travels
 //! after the pusher stops, so its curves are made here for the push actually made. That curve
 //! is not monotone for long pushes (see [`invert`]): a push whose measurement does not fix mu
 //! teaches nothing.
@@ -26,7 +28,7 @@
 //! modelling task's time, never in the servo tick.
 
 use super::friction_estimate::FrictionEstimate;
-use super::reaction::{simulate, FinitePush, ReactionParams};
+use super::reaction::{simulate, FinitePush, PusherPath, ReactionParams, StreamedPath};
 use super::{non_negative, positive, PlanningError};
 
 /// Points of the mu sweep.
@@ -35,8 +37,17 @@ pub const MU_POINTS: usize = 17;
 /// The sweep spans this factor below and above the nominal mu_s.
 const SPAN: f64 = 2.5;
 
+/// The path of a cycle's push relative to the table under the part, from contact: the speed
+/// the pusher face closes on the part's material every `period` s
+/// ([`super::push::closing_profile`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClosingProfile {
+    pub speeds: Vec<f64>,
+    pub period: f64,
+}
+
 /// One push as the planner made it and as it was measured.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct PushObservation {
     /// Velocity at first contact, m/s.
     pub velocity: f64,
@@ -53,6 +64,10 @@ pub struct PushObservation {
     pub table_rate: f64,
     /// Distance of the part's centre from the spindle axis when the push began, m.
     pub offset: f64,
+    /// The push as it closed on the part, if known (a cycle's push: the slide's move, shaped or
+    /// not, plus the turning table's approach). None: the pusher touches at `velocity`, travels
+    /// `travel` and stops at `decel` (the thesis's experiment on a still table).
+    pub profile: Option<ClosingProfile>,
 }
 
 /// Integration step of the free slide on the turning table, s.
@@ -123,15 +138,29 @@ pub fn turning_table_slide(p: &ReactionParams, slide_1d: f64, o: &PushObservatio
     ((d[0] * d[0] + d[1] * d[1]).sqrt() - o.travel).max(0.0)
 }
 
+/// The model's push along `path`, which ends at `end`, and the part's slide after it, for a
+/// push no faster than `top` m/s.
+fn push_and_slide<P: PusherPath>(p: &ReactionParams, path: &P, end: f64, top: f64) -> Result<super::reaction::PushOutcome, PlanningError> {
+    let decel_part = (p.kinetic_force() - p.bias_force) / p.mass;
+    let slide_time = 4.0 * top / decel_part.max(1e-3) + 0.1;
+    simulate(p, path, end + slide_time + 0.05, None, Some(end))
+}
+
 /// Peak force and free slide (final part position minus travel) the model gives for this push
 /// at `mu` (mu_k / mu_s kept).
 fn model(nominal: &ReactionParams, mu: f64, o: &PushObservation) -> Result<(f64, f64), PlanningError> {
     let p = nominal.with_mu_static(mu);
-    let path = FinitePush { velocity: o.velocity, travel: o.travel, decel: o.decel };
-    let end = path.end_time();
-    let decel_part = (p.kinetic_force() - p.bias_force) / p.mass;
-    let slide_time = 4.0 * o.velocity / decel_part.max(1e-3) + 0.1;
-    let out = simulate(&p, &path, end + slide_time + 0.05, None, Some(end))?;
+    let out = match &o.profile {
+        Some(c) if c.speeds.len() >= 2 => {
+            let path = StreamedPath::new(c.speeds[0], &c.speeds[1..], c.period);
+            let top = c.speeds.iter().cloned().fold(o.velocity, f64::max);
+            push_and_slide(&p, &path, (c.speeds.len() - 1) as f64 * c.period, top)?
+        }
+        _ => {
+            let path = FinitePush { velocity: o.velocity, travel: o.travel, decel: o.decel };
+            push_and_slide(&p, &path, path.end_time(), o.velocity)?
+        }
+    };
     let still = (out.final_position - o.travel).max(0.0);
     Ok((out.peak_force, turning_table_slide(&p, still, o)))
 }
@@ -263,20 +292,44 @@ mod tests {
     fn recovers_the_models_own_friction() {
         let nominal = ReactionParams { bias_force: 0.6, ..ReactionParams::thesis(18.9) };
         for true_mu in [0.09, 0.15, 0.21] {
-            let o = PushObservation { velocity: 3000.0 / 60e3, travel: 2e-3, decel: 2.0, peak_force: None, free_slide: None, table_rate: 0.0, offset: 10e-3 };
+            let o = PushObservation { velocity: 3000.0 / 60e3, travel: 2e-3, decel: 2.0, peak_force: None, free_slide: None, table_rate: 0.0, offset: 10e-3, profile: None };
             let (f, d) = model(&nominal, true_mu, &o).unwrap();
-            let e = estimate_push(&nominal, &PushObservation { peak_force: Some(f), free_slide: Some(d), ..o }).unwrap().unwrap();
+            let e = estimate_push(&nominal, &PushObservation { peak_force: Some(f), free_slide: Some(d), ..o.clone() }).unwrap().unwrap();
             assert!((e.mu_static - true_mu).abs() < 0.05 * true_mu, "mu {true_mu}: {e:?}");
             assert!((e.force_weight + e.slide_weight - 1.0).abs() < 1e-12);
         }
     }
 
+    /// A profile that is the plain push sampled gives the plain push's model; one that closes
+    /// faster (the turning table bringing the part toward the pusher) throws the part farther,
+    /// so the same measured slide reads as more friction.
+    #[test]
+    fn a_closing_profile_is_the_path_the_model_follows() {
+        let nominal = ReactionParams { bias_force: 0.6, ..ReactionParams::thesis(18.9) };
+        let o = PushObservation { velocity: 3000.0 / 60e3, travel: 2e-3, decel: 2.0, peak_force: None, free_slide: None, table_rate: 0.0, offset: 10e-3, profile: None };
+        let path = FinitePush { velocity: o.velocity, travel: o.travel, decel: o.decel };
+        let period = 1e-4;
+        let n = (path.end_time() / period).ceil() as usize;
+        let speeds: Vec<f64> = (0..=n).map(|k| path.at(k as f64 * period).1).chain([0.0]).collect();
+        let sampled = PushObservation { profile: Some(ClosingProfile { speeds: speeds.clone(), period }), ..o.clone() };
+        let (_, plain) = model(&nominal, 0.15, &o).unwrap();
+        let (_, along) = model(&nominal, 0.15, &sampled).unwrap();
+        assert!((along / plain - 1.0).abs() < 0.01, "{along} vs {plain}");
+        let faster = PushObservation { profile: Some(ClosingProfile { speeds: speeds.iter().map(|v| v * 1.3).collect(), period }), ..o.clone() };
+        let (_, thrown) = model(&nominal, 0.15, &faster).unwrap();
+        assert!(thrown > 1.2 * plain, "{thrown} vs {plain}");
+        let e = estimate_push(&nominal, &PushObservation { free_slide: Some(thrown), ..o.clone() }).unwrap().unwrap();
+        assert!(e.mu_static < 0.15 * 0.9, "the plain model reads the thrown part as slippery: {e:?}");
+        let e = estimate_push(&nominal, &PushObservation { free_slide: Some(thrown), ..faster }).unwrap().unwrap();
+        assert!((e.mu_static / 0.15 - 1.0).abs() < 0.05, "{e:?}");
+    }
+
     #[test]
     fn nothing_measured_is_no_estimate() {
         let nominal = ReactionParams::thesis(0.77);
-        let o = PushObservation { velocity: 0.02, travel: 1e-3, decel: 2.0, peak_force: None, free_slide: None, table_rate: 0.0, offset: 1e-3 };
+        let o = PushObservation { velocity: 0.02, travel: 1e-3, decel: 2.0, peak_force: None, free_slide: None, table_rate: 0.0, offset: 1e-3, profile: None };
         assert_eq!(estimate_push(&nominal, &o).unwrap(), None);
-        let bad = PushObservation { peak_force: Some(f64::NAN), ..o };
+        let bad = PushObservation { peak_force: Some(f64::NAN), ..o.clone() };
         assert!(estimate_push(&nominal, &bad).is_err());
     }
 
@@ -306,11 +359,11 @@ mod tests {
     #[test]
     fn turning_table_flight() {
         let p = ReactionParams { bias_force: 0.686, ..ReactionParams::thesis(18.9) };
-        let o = PushObservation { velocity: 0.05, travel: 5e-3, decel: 2.56, peak_force: None, free_slide: None, table_rate: 1e-6, offset: 5e-3 };
+        let o = PushObservation { velocity: 0.05, travel: 5e-3, decel: 2.56, peak_force: None, free_slide: None, table_rate: 1e-6, offset: 5e-3, profile: None };
         let d = turning_table_slide(&p, 2e-3, &o);
         assert!((d - 2e-3).abs() < 2e-6, "{d}");
-        assert_eq!(turning_table_slide(&p, 2e-3, &PushObservation { table_rate: 0.0, ..o }), 2e-3);
-        let fast = turning_table_slide(&p, 2e-3, &PushObservation { table_rate: std::f64::consts::TAU, ..o });
+        assert_eq!(turning_table_slide(&p, 2e-3, &PushObservation { table_rate: 0.0, ..o.clone() }), 2e-3);
+        let fast = turning_table_slide(&p, 2e-3, &PushObservation { table_rate: std::f64::consts::TAU, ..o.clone() });
         assert!(fast < 2e-3 && fast > 1e-3, "{fast}");
     }
 }

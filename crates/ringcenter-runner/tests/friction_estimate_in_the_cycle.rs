@@ -1,0 +1,63 @@
+//! The live friction estimate as the cycle makes it (issue 5 item 4): per-push estimates of
+//! thesis-part-4's mu_s against the twin's truth, the controller's nominal kept at 0.15. The
+//! estimate's model follows each push as it closed on the part: the slide's move (the shaped
+//! stream when shaped) plus the speed the turning table brings the part toward the pusher
+//! (`planning::push::closing_profile`). Before it did (the push touching at the slide's speed),
+//! the same 12 cycles at the true 0.15 read -10.0 % at the median (10-90 %: -29.5 / +19.5 %)
+//! with plain pushes, the fast ones 0.06-0.11, and +5.9 % (-25.9 / +241 %) shaped
+//! (docs/cycle.md, "Robustness to the true friction").
+
+use ringcenter_presets::{load_part, load_station, PartPreset};
+use ringcenter_runner::run::{random_offset, run_cycle, RunSpec};
+use ringcenter_station::events::Event;
+use ringcenter_station::CycleConfig;
+
+/// Median and 10 / 90 % points of (estimate / truth - 1) over `n` cycles.
+fn errors(factor: f64, shaped: bool, n: u64) -> (f64, f64, f64, usize) {
+    let station = load_station("thesis-prototype").unwrap();
+    let p = load_part("thesis-part-4").unwrap();
+    let truth = PartPreset { mu_static: p.mu_static * factor, mu_kinetic: p.mu_kinetic.map(|m| m * factor), ..p.clone() };
+    let mut config = CycleConfig::new(&station, &p);
+    config.bandstop = shaped;
+    config.runaway_growth = f64::INFINITY;
+    let mut e = Vec::new();
+    for k in 0..n {
+        let seed = 5000 + k;
+        let (offset, direction) = random_offset(seed, 1e-3, 20e-3);
+        let spec = RunSpec { station: station.clone(), part: p.clone(), true_part: Some(truth.clone()), config: config.clone(), seed, offset, direction, pacing: Default::default() };
+        let out = run_cycle(&spec).unwrap();
+        e.extend(out.log.iter().filter_map(|t| match &t.event {
+            Event::FrictionEstimated(f) => Some(f.mu_static / truth.mu_static - 1.0),
+            _ => None,
+        }));
+    }
+    e.sort_by(|a, b| a.total_cmp(b));
+    let q = |f: f64| e[((e.len() - 1) as f64 * f).round() as usize];
+    println!("x{factor} shaped {shaped}: {} estimates, median {:+.1} % (10-90 %: {:+.1} / {:+.1})", e.len(), 100.0 * q(0.5), 100.0 * q(0.1), 100.0 * q(0.9));
+    (q(0.5), q(0.1), q(0.9), e.len())
+}
+
+/// Plain pushes, 12 cycles: +0.4 % (10-90 %: -6.8 / +18.8 %) at the true 0.15, +2.6 %
+/// (-18.9 / +15.7 %) at 0.21. Band: the median within 5 %, as the thesis's 5.2 % (Table 6.3).
+#[test]
+fn plain_pushes_read_the_true_friction() {
+    for factor in [1.0, 1.4] {
+        let (median, _, _, n) = errors(factor, false, 12);
+        assert!(n >= 20, "x{factor}: {n} estimates");
+        assert!(median.abs() <= 0.05, "x{factor}: median error {:+.1} %", 100.0 * median);
+    }
+}
+
+/// Shaped pushes (part 4's default), 12 cycles: +8.8 % (-0.9 / +30.8 %) at 0.15, +11.1 %
+/// (-7.5 / +19.9 %) at 0.21: a residual bias the plain pushes do not have, inside the cycle's
+/// 15 % dead band at the true 0.15. Band: the median within 15 %, the 10-90 % spread within
+/// 50 %.
+#[test]
+fn shaped_pushes_read_it_within_the_dead_band() {
+    for factor in [1.0, 1.4] {
+        let (median, lo, hi, n) = errors(factor, true, 12);
+        assert!(n >= 20, "x{factor}: {n} estimates");
+        assert!(median.abs() <= 0.15, "x{factor}: median error {:+.1} %", 100.0 * median);
+        assert!(hi - lo <= 0.5, "x{factor}: 10-90 % spread {:.1} %", 100.0 * (hi - lo));
+    }
+}
