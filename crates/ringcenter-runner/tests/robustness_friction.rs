@@ -51,12 +51,14 @@ fn heavy_part_friction_40_percent_low() {
     gate("thesis-part-4", 0.6, 24);
 }
 
-/// Not met: over 24 cycles estimation off centres 20 with 10.04 pushes, on 22 with 9.17 (a
-/// perfect estimate: 22/24, 8.58). Fewer pushes, but not every cycle: both misses are endgame
-/// timeouts with the part already inside the tolerance (true 1.03 and 2.06 um) while the
-/// centre-aimed quantum pushes land 2-5 um off, at 1.4x friction near their breakaway
-/// (docs/cycle.md, "Making the endgame sure"). Before the estimate's model followed the push
-/// as it closed on the part: on 20/24 with 10.29 pushes.
+/// Not met: over 24 cycles estimation off centres 20 with 10.04 pushes, on 23 with 8.71 (a
+/// perfect estimate: 22/24, 8.58). Fewer pushes, but not every cycle: the miss is an endgame
+/// timeout with the part inside the tolerance (true 1.03 um) after seven rounds of an oblique
+/// quantum push out to 34 um and a centre-aimed one back that lands 2.1-5.5 um off (the
+/// guarded limit is 2.0 um); that cycle's one long push gave no estimate, so it plans on the
+/// nominal throughout (docs/cycle.md, "Making the endgame sure"). Before the estimate's model
+/// followed the push as it closed on the part: on 20/24 with 10.29; before the quantum travel
+/// grew with the believed friction: 22/24 with 9.17.
 #[test]
 #[ignore]
 fn heavy_part_friction_40_percent_high() {

@@ -996,11 +996,20 @@ impl Cycle {
             gap: self.cfg.follow_set_point - self.cfg.face_extension,
             theta_rate: self.spindle_speed,
             start_velocity: 0.0,
-            adaptation: q.travel - offset,
+            adaptation: q.travel * self.quantum_travel_scale() - offset,
             fixed_velocity: Some(q.velocity),
             response: 1.0,
         };
         self.plan_with_start_velocity(&planner, input, offset, e.radius)
+    }
+
+    /// The one-quantum plateau is a band of travel past contact that moves with the breakaway
+    /// compression F_s / k: the travel grows with the friction the planner believes above the
+    /// nominal (part 4 at 1.4x, 24 cycles: 22 -> 23 centred, 9.17 -> 8.71 pushes). Below it
+    /// the configured travel is kept: shrunk with the estimate, part 4 at 0.6x lost two of 24
+    /// cycles to endgame timeouts.
+    fn quantum_travel_scale(&self) -> f64 {
+        self.planner.reaction.map_or(1.0, |r| (r.mu_static / self.cfg.reaction.mu_static).max(1.0))
     }
 
     /// The part's form error where the outline faces table direction `at`, m: from the form
