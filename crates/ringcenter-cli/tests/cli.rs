@@ -20,7 +20,18 @@ fn stderr(out: &Output) -> String {
 fn run_json_has_the_documented_keys_and_exit_code_follows_the_outcome() {
     let out = ringcenter(&["run", "--json", "--offset-mm", "3", "--direction-deg", "40"]);
     let v = json(&out);
-    for k in ["centered", "fault", "final_offset_true_um", "final_offset_estimated_um", "cycle_time_s", "pushes", "overshoots", "wall_time_s", "pushes_log", "feedforward"] {
+    for k in [
+        "centered",
+        "fault",
+        "final_offset_true_um",
+        "final_offset_estimated_um",
+        "cycle_time_s",
+        "pushes",
+        "overshoots",
+        "wall_time_s",
+        "pushes_log",
+        "feedforward",
+    ] {
         assert!(v.get(k).is_some(), "missing key {k}");
     }
     let code = out.status.code().unwrap();
@@ -89,7 +100,17 @@ fn a_bad_preset_file_names_file_line_and_key() {
 #[test]
 fn sim_push_json_keys() {
     let v = json(&ringcenter(&["sim", "push", "--json", "--part", "thesis-part-4", "--velocity-mm-per-min", "600"]));
-    for k in ["max_free_sliding_um", "final_free_sliding_um", "contact_losses", "peak_force_n", "force_dominant_hz", "part_displacement_um", "force_swing_n", "contact_losses_after_first_contact", "position_fluctuation_um"] {
+    for k in [
+        "max_free_sliding_um",
+        "final_free_sliding_um",
+        "contact_losses",
+        "peak_force_n",
+        "force_dominant_hz",
+        "part_displacement_um",
+        "force_swing_n",
+        "contact_losses_after_first_contact",
+        "position_fluctuation_um",
+    ] {
         assert!(v[k].is_number(), "missing {k}");
     }
 }

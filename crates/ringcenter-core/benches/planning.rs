@@ -22,7 +22,17 @@ fn benches(c: &mut Criterion) {
         reaction: Some(p),
         shaping: Some(filter.clone()),
     };
-    let input = PlanInput { offset: 1.2e-3, direction: 0.7, radius: 0.0895, gap: 3e-3, theta_rate: 3.0, start_velocity: 0.004, adaptation: 5e-6, fixed_velocity: None, response: 1.0 };
+    let input = PlanInput {
+        offset: 1.2e-3,
+        direction: 0.7,
+        radius: 0.0895,
+        gap: 3e-3,
+        theta_rate: 3.0,
+        start_velocity: 0.004,
+        adaptation: 5e-6,
+        fixed_velocity: None,
+        response: 1.0,
+    };
 
     c.bench_function("full_push_plan", |b| b.iter(|| planner.plan(black_box(&input)).unwrap()));
 
@@ -33,9 +43,7 @@ fn benches(c: &mut Criterion) {
     let mut f = filter.clone();
     c.bench_function("bandstop_sample", |b| b.iter(|| f.process(black_box(0.01))));
 
-    c.bench_function("reaction_push_18_9kg_1000mm_min_0_3s", |b| {
-        b.iter(|| simulate(&p, &ConstantVelocity(mm_per_min(1000.0)), 0.3, None, None).unwrap())
-    });
+    c.bench_function("reaction_push_18_9kg_1000mm_min_0_3s", |b| b.iter(|| simulate(&p, &ConstantVelocity(mm_per_min(1000.0)), 0.3, None, None).unwrap()));
 
     // The same part on the prototype's servo slide (4 kg carriage, 50 Hz loop, 5 kHz servo).
     let servo = ReactionParams { slide: Some(ServoSlide::triple_pole(4.0, 50.0, 5000.0).unwrap()), ..p };
@@ -56,7 +64,16 @@ fn benches(c: &mut Criterion) {
     g.bench_function("reaction_table_servo_0_8kg", |b| b.iter(|| ReactionTable::build(&light_servo, &TableConfig::DEFAULT).unwrap()));
     g.bench_function("friction_estimator_servo_18_9kg", |b| b.iter(|| FrictionEstimator::build(&servo, &mus, &vs, &TableConfig::DEFAULT).unwrap()));
     // One cycle push's estimate (the modelling task's work after a judged push).
-    let obs = PushObservation { velocity: mm_per_min(1500.0), travel: 1e-3, decel: 2.56, peak_force: None, free_slide: Some(300e-6), table_rate: 3.0, offset: 1.2e-3, profile: None };
+    let obs = PushObservation {
+        velocity: mm_per_min(1500.0),
+        travel: 1e-3,
+        decel: 2.56,
+        peak_force: None,
+        free_slide: Some(300e-6),
+        table_rate: 3.0,
+        offset: 1.2e-3,
+        profile: None,
+    };
     let servo_bias = ReactionParams { bias_force: 0.686, ..servo };
     g.bench_function("push_estimate_servo_18_9kg", |b| b.iter(|| estimate_push(&servo_bias, black_box(&obs)).unwrap()));
     g.finish();

@@ -2,9 +2,7 @@
 //! roundness instrument's) points of a lobed, eccentric ring profile.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use ringcenter_core::roundness::{
-    least_squares, maximum_inscribed, minimum_circumscribed, minimum_zone, Filter, FilterKind, Profile,
-};
+use ringcenter_core::roundness::{least_squares, maximum_inscribed, minimum_circumscribed, minimum_zone, Filter, FilterKind, Profile};
 use std::f64::consts::PI;
 
 fn ring(n: usize) -> Profile {

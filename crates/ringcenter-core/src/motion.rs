@@ -36,8 +36,8 @@ impl Trapezoid {
         let dir = if d - stop >= 0.0 { 1.0 } else { -1.0 };
         let s = dir * d; // distance to go in the travel direction, >= u0^2 / 2a if u0 > 0
         let u0 = dir * v0; // present velocity along it (negative when moving away)
-        // Peak of a triangular profile; it is never below u0 (see the choice of dir), so the
-        // first phase accelerates unless the slide already moves faster than `vmax`.
+                           // Peak of a triangular profile; it is never below u0 (see the choice of dir), so the
+                           // first phase accelerates unless the slide already moves faster than `vmax`.
         let v_tri = ((2.0 * accel * s + u0 * u0) / 2.0).max(0.0).sqrt();
         let vp = v_tri.min(vmax);
         let t1 = (vp - u0).abs() / accel;
@@ -85,12 +85,26 @@ impl Trapezoid {
 #[derive(Debug, Clone, PartialEq)]
 enum Mode {
     Hold,
-    Velocity { target: f64, accel: f64 },
-    Move { profile: Trapezoid, elapsed: f64 },
+    Velocity {
+        target: f64,
+        accel: f64,
+    },
+    Move {
+        profile: Trapezoid,
+        elapsed: f64,
+    },
     /// Velocity samples still to play, each reached linearly over one `period`; `into` is the
     /// time already spent in the front sample.
-    Stream { queue: VecDeque<f64>, period: f64, from: f64, into: f64 },
-    Stopping { decel: f64, then_disable: bool },
+    Stream {
+        queue: VecDeque<f64>,
+        period: f64,
+        from: f64,
+        into: f64,
+    },
+    Stopping {
+        decel: f64,
+        then_disable: bool,
+    },
     Disabled,
 }
 
@@ -223,11 +237,7 @@ impl ReferenceGenerator {
                         // Ran dry: a profile should end at rest; if not, stop at the rate
                         // its last step implied rather than jump.
                         self.done = true;
-                        self.mode = if self.vel == 0.0 {
-                            Mode::Hold
-                        } else {
-                            Mode::Stopping { decel: f64::INFINITY, then_disable: false }
-                        };
+                        self.mode = if self.vel == 0.0 { Mode::Hold } else { Mode::Stopping { decel: f64::INFINITY, then_disable: false } };
                         left
                     }
                     Some(v_next) => {

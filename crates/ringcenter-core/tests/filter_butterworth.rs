@@ -2,7 +2,7 @@
 //! scripts/butterworth_bandstop_vectors.py) and against the properties and numbers of
 //! SEED-NOTES section 9.
 
-use ringcenter_core::filter::{bandstop, band_around, grid_push_profile, shape_push, Sos};
+use ringcenter_core::filter::{band_around, bandstop, grid_push_profile, shape_push, Sos};
 use serde_json::Value;
 use std::f64::consts::PI;
 
@@ -16,13 +16,7 @@ fn floats(v: &Value) -> Vec<f64> {
 }
 
 fn design(c: &Value) -> Sos {
-    bandstop(
-        c["order"].as_u64().unwrap() as usize,
-        c["low_hz"].as_f64().unwrap(),
-        c["high_hz"].as_f64().unwrap(),
-        c["fs_hz"].as_f64().unwrap(),
-    )
-    .unwrap()
+    bandstop(c["order"].as_u64().unwrap() as usize, c["low_hz"].as_f64().unwrap(), c["high_hz"].as_f64().unwrap(), c["fs_hz"].as_f64().unwrap()).unwrap()
 }
 
 #[test]

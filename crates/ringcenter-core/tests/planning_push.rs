@@ -33,9 +33,8 @@ fn timing_is_eq_5_16_when_both_trapezoids_reach_their_plateau() {
     req.gap = 8e-3;
     let p = plan_push(&req, &mv).unwrap();
     assert!(p.rough_distance > 0.0 && p.iterations < 10);
-    let t7 = p.rough_distance / mv.rapid_velocity + p.fine_distance / req.push_velocity + mv.rapid_velocity / mv.accel
-        + req.push_velocity / mv.accel
-        + mv.pause;
+    let t7 =
+        p.rough_distance / mv.rapid_velocity + p.fine_distance / req.push_velocity + mv.rapid_velocity / mv.accel + req.push_velocity / mv.accel + mv.pause;
     assert!((p.total_time - t7).abs() < 1e-12, "{} vs {t7}", p.total_time);
     // Fine move: the offset plus the safety gap (surface max d + R, target R).
     assert!((p.fine_distance - (1e-3 + 500e-6)).abs() < 1e-12);
@@ -130,7 +129,6 @@ proptest! {
         }
     }
 }
-
 
 #[test]
 fn the_part_comes_toward_the_pusher_at_contact_on_a_turning_table() {

@@ -4,10 +4,7 @@
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use ringcenter_core::roundness::{
-    least_squares, maximum_inscribed, minimum_circumscribed, minimum_zone, radius_range, ReferenceCircle, RonParameters,
-    Side,
-};
+use ringcenter_core::roundness::{least_squares, maximum_inscribed, minimum_circumscribed, minimum_zone, radius_range, ReferenceCircle, RonParameters, Side};
 use std::f64::consts::PI;
 
 mod reference_data;
@@ -28,10 +25,7 @@ fn circumcentre(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> Option<[f64; 2]> {
         return None;
     }
     let (a2, b2, c2) = (a[0] * a[0] + a[1] * a[1], b[0] * b[0] + b[1] * b[1], c[0] * c[0] + c[1] * c[1]);
-    Some([
-        (a2 * (b[1] - c[1]) + b2 * (c[1] - a[1]) + c2 * (a[1] - b[1])) / d,
-        (a2 * (c[0] - b[0]) + b2 * (a[0] - c[0]) + c2 * (b[0] - a[0])) / d,
-    ])
+    Some([(a2 * (b[1] - c[1]) + b2 * (c[1] - a[1]) + c2 * (a[1] - b[1])) / d, (a2 * (c[0] - b[0]) + b2 * (a[0] - c[0]) + c2 * (b[0] - a[0])) / d])
 }
 
 /// Second method for the MCC: Welzl's incremental smallest enclosing circle (exact
@@ -133,8 +127,7 @@ fn centre_in_hull(points: &[[f64; 2]], circle: &ReferenceCircle) -> bool {
 /// The MZC optimality condition: at least four contacts, alternating outer, inner around the
 /// centre.
 fn alternating_contacts(points: &[[f64; 2]], circle: &ReferenceCircle) -> bool {
-    let mut cs: Vec<(f64, Side)> =
-        circle.contacts.iter().map(|k| (angle_about(points[k.index], circle.centre), k.side)).collect();
+    let mut cs: Vec<(f64, Side)> = circle.contacts.iter().map(|k| (angle_about(points[k.index], circle.centre), k.side)).collect();
     cs.sort_by(|a, b| a.0.total_cmp(&b.0));
     // Merge neighbours of the same side; alternation needs at least four runs.
     let mut runs = Vec::new();
@@ -150,8 +143,7 @@ fn alternating_contacts(points: &[[f64; 2]], circle: &ReferenceCircle) -> bool {
 }
 
 fn lobed(rng: &mut ChaCha8Rng, n: usize, radius: f64) -> Vec<[f64; 2]> {
-    let harmonics: Vec<(f64, f64, f64)> =
-        (2..12).map(|k| (k as f64, rng.gen_range(0.0..2e-6) / k as f64, rng.gen_range(0.0..2.0 * PI))).collect();
+    let harmonics: Vec<(f64, f64, f64)> = (2..12).map(|k| (k as f64, rng.gen_range(0.0..2e-6) / k as f64, rng.gen_range(0.0..2.0 * PI))).collect();
     let (ex, ey) = (rng.gen_range(-50e-6..50e-6), rng.gen_range(-50e-6..50e-6));
     (0..n)
         .map(|i| {
@@ -296,4 +288,3 @@ fn brute_force_agrees_on_small_random_profiles() {
         assert!((br - mic.radius).abs() < 1e-15 && dist(bc, mic.centre) < 1e-11, "trial {trial}: MIC");
     }
 }
-

@@ -58,12 +58,7 @@ fn no_end_effects_at_the_seam() {
         let p = profile(n, jitter, |t| 0.05 + 1e-6 * (37.0 * t - 0.2).cos());
         let out = f.apply(&p).unwrap();
         let t = 2f64.powf(-((37.0f64 / 50.0).powi(2)));
-        let worst = p
-            .angles()
-            .iter()
-            .zip(&out)
-            .map(|(&a, &r)| (r - 0.05 - t * 1e-6 * (37.0 * a - 0.2).cos()).abs())
-            .fold(0.0, f64::max);
+        let worst = p.angles().iter().zip(&out).map(|(&a, &r)| (r - 0.05 - t * 1e-6 * (37.0 * a - 0.2).cos()).abs()).fold(0.0, f64::max);
         assert!(worst < 1e-15, "n {n}: worst sample off by {worst:e}");
     }
 }

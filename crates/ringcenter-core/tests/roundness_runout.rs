@@ -91,11 +91,7 @@ fn jittered_sampling_removes_the_runout_too() {
 #[test]
 fn analyse_returns_every_reference_and_the_strongest_harmonics() {
     let rev = revolution(11, 360, 3.0, &TIP, 0.5);
-    let options = Options {
-        filter: Some(Filter::low_pass(FilterKind::Gaussian, 150.0).unwrap()),
-        roller: Some(TIP),
-        harmonics: 5,
-    };
+    let options = Options { filter: Some(Filter::low_pass(FilterKind::Gaussian, 150.0).unwrap()), roller: Some(TIP), harmonics: 5 };
     let a = analyse(&rev.angle, &rev.radius, &options).unwrap();
     assert_eq!((a.points, a.nyquist_upr, a.analysis_upr), (360, 180, 180));
     let uprs: Vec<usize> = a.harmonics.iter().map(|h| h.upr).collect();

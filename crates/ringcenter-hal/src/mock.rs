@@ -158,8 +158,7 @@ impl VirtualTime for MockStation {
             self.spindle_angle += self.spindle_speed * dt + 0.5 * a * dt * dt;
             self.spindle_speed += a * dt;
         } else {
-            self.spindle_angle +=
-                self.spindle_speed * reach + 0.5 * a * reach * reach + self.spindle_target * (dt - reach);
+            self.spindle_angle += self.spindle_speed * reach + 0.5 * a * reach * reach + self.spindle_target * (dt - reach);
             self.spindle_speed = self.spindle_target;
         }
         self.slide.step(dt);

@@ -214,20 +214,10 @@ impl StationInfo {
             Command::SlideMove { target, velocity, accel } => {
                 finite("target", *target)?;
                 if *target < self.slide_min_position {
-                    return Err(HalError::OutOfLimits {
-                        command: name,
-                        quantity: "target",
-                        value: *target,
-                        limit: self.slide_min_position,
-                    });
+                    return Err(HalError::OutOfLimits { command: name, quantity: "target", value: *target, limit: self.slide_min_position });
                 }
                 if *target > self.slide_max_position {
-                    return Err(HalError::OutOfLimits {
-                        command: name,
-                        quantity: "target",
-                        value: *target,
-                        limit: self.slide_max_position,
-                    });
+                    return Err(HalError::OutOfLimits { command: name, quantity: "target", value: *target, limit: self.slide_max_position });
                 }
                 positive("velocity", *velocity, self.slide_max_velocity)?;
                 positive("accel", *accel, self.slide_max_accel)

@@ -208,7 +208,10 @@ impl AxisPreset {
         c.range("physics.step_us", self.physics.step_us, 0.1, 1000.0)?;
         let per_sample = 1e6 / self.control.sample_rate_hz / self.physics.step_us;
         if (per_sample - per_sample.round()).abs() > 1e-6 * per_sample || per_sample.round() < 1.0 {
-            return Err(c.fail("physics.step_us", format!("{} us does not divide the sample period of {} us", self.physics.step_us, 1e6 / self.control.sample_rate_hz)));
+            return Err(c.fail(
+                "physics.step_us",
+                format!("{} us does not divide the sample period of {} us", self.physics.step_us, 1e6 / self.control.sample_rate_hz),
+            ));
         }
         Ok(())
     }

@@ -32,21 +32,13 @@ impl PresetError {
             source_name: format!("--{kind} {name}"),
             line: None,
             key: None,
-            message: format!(
-                "no such {kind} preset and no such file; built-in {kind}s: {}",
-                choices.join(", ")
-            ),
+            message: format!("no such {kind} preset and no such file; built-in {kind}s: {}", choices.join(", ")),
         }
     }
     /// A TOML syntax or type error, with the line from its span.
     pub(crate) fn toml(text: &str, source: &str, e: &toml::de::Error) -> Self {
         let line = e.span().map(|s| line_of(text, s.start));
-        PresetError {
-            source_name: source.into(),
-            line,
-            key: None,
-            message: e.message().trim().to_string(),
-        }
+        PresetError { source_name: source.into(), line, key: None, message: e.message().trim().to_string() }
     }
     /// A value that parsed but is not valid; the line is found from the key path.
     pub(crate) fn invalid(text: &str, source: &str, key: &str, message: String) -> Self {

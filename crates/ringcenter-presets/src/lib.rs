@@ -26,19 +26,13 @@ pub const BUILTIN_PARTS: &[(&str, &str)] = &[
 ];
 
 /// Built-in station presets: (name, TOML text).
-pub const BUILTIN_STATIONS: &[(&str, &str)] =
-    &[("thesis-prototype", include_str!("../../../presets/stations/thesis-prototype.toml"))];
+pub const BUILTIN_STATIONS: &[(&str, &str)] = &[("thesis-prototype", include_str!("../../../presets/stations/thesis-prototype.toml"))];
 
 /// Built-in axis presets for the pointing controllers: (name, TOML text).
-pub const BUILTIN_AXES: &[(&str, &str)] =
-    &[("ppr-ballscrew", include_str!("../../../presets/axes/ppr-ballscrew.toml"))];
+pub const BUILTIN_AXES: &[(&str, &str)] = &[("ppr-ballscrew", include_str!("../../../presets/axes/ppr-ballscrew.toml"))];
 
 /// Where a preset came from, for error messages.
-fn resolve(
-    spec: &str,
-    builtins: &[(&str, &str)],
-    kind: &str,
-) -> Result<(String, String), PresetError> {
+fn resolve(spec: &str, builtins: &[(&str, &str)], kind: &str) -> Result<(String, String), PresetError> {
     let path = std::path::Path::new(spec);
     let looks_like_path = spec.ends_with(".toml") || spec.contains('/') || spec.contains('\\');
     if looks_like_path || (path.is_file() && !builtins.iter().any(|(n, _)| *n == spec)) {
@@ -91,10 +85,7 @@ fn preset_name(spec: &str) -> String {
     if !spec.ends_with(".toml") {
         return spec.to_string();
     }
-    std::path::Path::new(spec)
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| spec.to_string())
+    std::path::Path::new(spec).file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| spec.to_string())
 }
 
 #[cfg(test)]

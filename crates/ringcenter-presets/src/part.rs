@@ -87,10 +87,7 @@ impl PartPreset {
         if let Some(id) = self.inner_diameter_mm {
             c.non_negative("inner_diameter_mm", id)?;
             if id >= self.outer_diameter_mm {
-                return Err(c.fail(
-                    "inner_diameter_mm",
-                    format!("{id} mm is not below outer_diameter_mm = {} mm", self.outer_diameter_mm),
-                ));
+                return Err(c.fail("inner_diameter_mm", format!("{id} mm is not below outer_diameter_mm = {} mm", self.outer_diameter_mm)));
             }
         }
         c.positive("mu_static", self.mu_static)?;
@@ -98,10 +95,7 @@ impl PartPreset {
         if let Some(mk) = self.mu_kinetic {
             c.positive("mu_kinetic", mk)?;
             if mk > self.mu_static {
-                return Err(c.fail(
-                    "mu_kinetic",
-                    format!("{mk} is above mu_static = {}; kinetic friction cannot exceed static", self.mu_static),
-                ));
+                return Err(c.fail("mu_kinetic", format!("{mk} is above mu_static = {}; kinetic friction cannot exceed static", self.mu_static)));
             }
         }
         if let Some(v) = self.viscous_n_s_per_mm {
@@ -118,10 +112,7 @@ impl PartPreset {
         }
         for (i, h) in self.form.iter().enumerate() {
             if h.order < 2 {
-                return Err(c.fail(
-                    &format!("form[{i}].order"),
-                    format!("must be 2 or more (order 1 is an offset, not form), got {}", h.order),
-                ));
+                return Err(c.fail(&format!("form[{i}].order"), format!("must be 2 or more (order 1 is an offset, not form), got {}", h.order)));
             }
             c.non_negative(&format!("form[{i}].amplitude_um"), h.amplitude_um)?;
             c.finite(&format!("form[{i}].phase_deg"), h.phase_deg)?;
@@ -161,9 +152,7 @@ impl PartPreset {
     }
     /// Viscous friction coefficient, N s/m.
     pub fn viscous_n_s_per_m(&self) -> f64 {
-        self.viscous_n_s_per_mm
-            .unwrap_or(Self::DEFAULT_VISCOUS_N_S_PER_MM * self.mass_kg / Self::DEFAULT_VISCOUS_REFERENCE_KG)
-            * 1e3
+        self.viscous_n_s_per_mm.unwrap_or(Self::DEFAULT_VISCOUS_N_S_PER_MM * self.mass_kg / Self::DEFAULT_VISCOUS_REFERENCE_KG) * 1e3
     }
     /// Stribeck velocity, m/s.
     pub fn stribeck_velocity(&self) -> f64 {
@@ -198,13 +187,13 @@ mod tests {
         assert!(e.to_string().starts_with("p.toml, line 2, key `outer_diameter_mm`"), "{e}");
         let e = PartPreset::parse("mass_kg = nan\nouter_diameter_mm = 5\nmu_static = 0.15\n", "p.toml").unwrap_err();
         assert_eq!(e.line, Some(1));
+        let e = PartPreset::parse("mass_kg = 1\nouter_diameter_mm = 50\ninner_diameter_mm = 60\nmu_static = 0.15\n", "p.toml").unwrap_err();
+        assert_eq!((e.line, e.key.as_deref()), (Some(3), Some("inner_diameter_mm")));
         let e = PartPreset::parse(
-            "mass_kg = 1\nouter_diameter_mm = 50\ninner_diameter_mm = 60\nmu_static = 0.15\n",
+            &format!("{GOOD}[[form]]\norder = 3\namplitude_um = 1\nphase_deg = 0\n[[form]]\norder = 1\namplitude_um = 1\nphase_deg = 0\n"),
             "p.toml",
         )
         .unwrap_err();
-        assert_eq!((e.line, e.key.as_deref()), (Some(3), Some("inner_diameter_mm")));
-        let e = PartPreset::parse(&format!("{GOOD}[[form]]\norder = 3\namplitude_um = 1\nphase_deg = 0\n[[form]]\norder = 1\namplitude_um = 1\nphase_deg = 0\n"), "p.toml").unwrap_err();
         assert_eq!((e.line, e.key.as_deref()), (Some(9), Some("form[1].order")), "{e}");
     }
 

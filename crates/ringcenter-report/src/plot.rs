@@ -86,12 +86,7 @@ impl Plot {
         let (ml, mr, mt, mb) = (70.0, 150.0, 30.0, 45.0);
         let (pw, ph) = (w - ml - mr, h - mt - mb);
         let ty = |y: f64| if self.log_y { y.log10() } else { y };
-        let pts: Vec<(f64, f64)> = self
-            .series
-            .iter()
-            .flat_map(|s| s.points.iter().copied())
-            .filter(|(_, y)| !self.log_y || *y > 0.0)
-            .collect();
+        let pts: Vec<(f64, f64)> = self.series.iter().flat_map(|s| s.points.iter().copied()).filter(|(_, y)| !self.log_y || *y > 0.0).collect();
         let mut out = String::new();
         header(&mut out, w, h, &self.title);
         if pts.is_empty() {
@@ -148,13 +143,19 @@ impl Plot {
         }
         let _ = write!(out, "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#444\"/>", n(ml), n(mt), n(pw), n(ph));
         let _ = write!(out, "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>", n(ml + pw / 2.0), n(h - 8.0), escape(&self.x_label));
+        let _ = write!(out, "<text transform=\"translate(16,{}) rotate(-90)\" text-anchor=\"middle\">{}</text>", n(mt + ph / 2.0), escape(&self.y_label));
         let _ = write!(
             out,
-            "<text transform=\"translate(16,{}) rotate(-90)\" text-anchor=\"middle\">{}</text>",
-            n(mt + ph / 2.0),
-            escape(&self.y_label)
+            "<svg x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" viewBox=\"{} {} {} {}\" overflow=\"hidden\">",
+            n(ml),
+            n(mt),
+            n(pw),
+            n(ph),
+            n(ml),
+            n(mt),
+            n(pw),
+            n(ph)
         );
-        let _ = write!(out, "<svg x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" viewBox=\"{} {} {} {}\" overflow=\"hidden\">", n(ml), n(mt), n(pw), n(ph), n(ml), n(mt), n(pw), n(ph));
         for (i, s) in self.series.iter().enumerate() {
             let c = PALETTE[i % PALETTE.len()];
             let vis: Vec<(f64, f64)> = s.points.iter().copied().filter(|(_, y)| !self.log_y || *y > 0.0).collect();
@@ -227,12 +228,7 @@ impl Polar {
         let s = self.size;
         let (w, h) = (s + 170.0, s + 20.0);
         let (cx, cy, rr) = (s / 2.0 + 10.0, s / 2.0 + 25.0, s / 2.0 - 30.0);
-        let r_max_lin = self
-            .series
-            .iter()
-            .flat_map(|s| s.points.iter().map(|p| p.1.abs()))
-            .fold(0.0f64, f64::max)
-            .max(1e-300);
+        let r_max_lin = self.series.iter().flat_map(|s| s.points.iter().map(|p| p.1.abs())).fold(0.0f64, f64::max).max(1e-300);
         let scale = |r: f64| -> f64 {
             match self.log_radius {
                 Some((lo, hi)) => {
@@ -254,14 +250,7 @@ impl Polar {
         }
         for k in 0..12 {
             let a = k as f64 * std::f64::consts::PI / 6.0;
-            let _ = write!(
-                out,
-                "<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"#eee\"/>",
-                n(cx),
-                n(cy),
-                n(cx + rr * a.cos()),
-                n(cy - rr * a.sin())
-            );
+            let _ = write!(out, "<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"#eee\"/>", n(cx), n(cy), n(cx + rr * a.cos()), n(cy - rr * a.sin()));
             let _ = write!(
                 out,
                 "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\" fill=\"#888\" font-size=\"10\">{}</text>",

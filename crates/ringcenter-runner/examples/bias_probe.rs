@@ -22,13 +22,27 @@ fn main() {
             if let ringcenter_station::events::Event::PushPlanned(r) = &e.event {
                 if let Some(tr) = o.pushes.get(i) {
                     if r.offset < 100e-6 {
-                        line += &format!(" ({:.2},{:.2})", (r.offset * r.direction.cos() - tr.before[0]) * 1e6, (r.offset * r.direction.sin() - tr.before[1]) * 1e6);
+                        line += &format!(
+                            " ({:.2},{:.2})",
+                            (r.offset * r.direction.cos() - tr.before[0]) * 1e6,
+                            (r.offset * r.direction.sin() - tr.before[1]) * 1e6
+                        );
                     }
                 }
                 i += 1;
             }
         }
         println!("  push diffs{line}");
-        println!("{k} est ({:.2},{:.2}) true ({:.2},{:.2}) diff ({:.2},{:.2}) |true| {:.2} dir_true {:.0}", d * p.cos() * 1e6, d * p.sin() * 1e6, t[0] * 1e6, t[1] * 1e6, (d * p.cos() - t[0]) * 1e6, (d * p.sin() - t[1]) * 1e6, o.last.offset() * 1e6, o.last.direction().to_degrees());
+        println!(
+            "{k} est ({:.2},{:.2}) true ({:.2},{:.2}) diff ({:.2},{:.2}) |true| {:.2} dir_true {:.0}",
+            d * p.cos() * 1e6,
+            d * p.sin() * 1e6,
+            t[0] * 1e6,
+            t[1] * 1e6,
+            (d * p.cos() - t[0]) * 1e6,
+            (d * p.sin() - t[1]) * 1e6,
+            o.last.offset() * 1e6,
+            o.last.direction().to_degrees()
+        );
     }
 }

@@ -18,6 +18,17 @@ fn main() {
         let config = CycleConfig::new(&station, &part);
         let spec = RunSpec { station: station.clone(), part: part.clone(), true_part: None, config, seed: s, offset, direction, pacing: Default::default() };
         let o = run_cycle(&spec).unwrap();
-        println!("seed {s} off {:.12} mm dir {:.12} -> centred {} est {:.2} true {:.2} um pushes {} time {:.1} s over {} fault {:?}", offset * 1e3, direction, o.result.centered, o.result.final_offset_estimated.unwrap_or(f64::NAN) * 1e6, o.final_offset_true() * 1e6, o.result.pushes, o.result.cycle_time, o.overshoots(), o.result.fault.as_ref().map(|f| f.name()));
+        println!(
+            "seed {s} off {:.12} mm dir {:.12} -> centred {} est {:.2} true {:.2} um pushes {} time {:.1} s over {} fault {:?}",
+            offset * 1e3,
+            direction,
+            o.result.centered,
+            o.result.final_offset_estimated.unwrap_or(f64::NAN) * 1e6,
+            o.final_offset_true() * 1e6,
+            o.result.pushes,
+            o.result.cycle_time,
+            o.overshoots(),
+            o.result.fault.as_ref().map(|f| f.name())
+        );
     }
 }

@@ -54,6 +54,22 @@ fn main() {
     let spec = BatchSpec { station, parts, cycles: n, seed: env("SEED").unwrap_or(1.0) as u64, offset_min: 1e-3, offset_max: 20e-3 };
     let rows = run_batch(&spec, &|| {}).unwrap();
     for r in rows {
-        println!("{:14} ok {:2}/{} time med {:5.1} p95 {:5.1} max {:5.1} pushes {:4.1} over {:3.1} ang {:4.1}/{:4.1} final med {:4.2} max {:5.2} rtf {:4.0} {:?}", r.part, r.centered, r.cycles, r.cycle_time_s.median, r.cycle_time_s.p95, r.cycle_time_s.max, r.pushes_mean, r.overshoots_per_cycle, r.angular_error_below_1mm_deg, r.angular_error_deg, r.final_offset_true_um.median, r.final_offset_true_um.max, r.cycle_time_s.mean * r.cycles as f64 / r.wall_time_s, r.faults);
+        println!(
+            "{:14} ok {:2}/{} time med {:5.1} p95 {:5.1} max {:5.1} pushes {:4.1} over {:3.1} ang {:4.1}/{:4.1} final med {:4.2} max {:5.2} rtf {:4.0} {:?}",
+            r.part,
+            r.centered,
+            r.cycles,
+            r.cycle_time_s.median,
+            r.cycle_time_s.p95,
+            r.cycle_time_s.max,
+            r.pushes_mean,
+            r.overshoots_per_cycle,
+            r.angular_error_below_1mm_deg,
+            r.angular_error_deg,
+            r.final_offset_true_um.median,
+            r.final_offset_true_um.max,
+            r.cycle_time_s.mean * r.cycles as f64 / r.wall_time_s,
+            r.faults
+        );
     }
 }

@@ -13,8 +13,8 @@ use ringcenter_presets::*;
 use ringcenter_runner::run::random_offset;
 use ringcenter_sim::{SimOptions, SimStation};
 use ringcenter_station::events::Event;
-use ringcenter_station::*;
 use ringcenter_station::executor::run_virtual;
+use ringcenter_station::*;
 
 fn main() {
     let a: Vec<String> = std::env::args().collect();
@@ -87,10 +87,25 @@ fn main() {
         // toward the pusher with (d w sin psi: the runout's rate).
         let psi = tr[c0 - 1][4].atan2(tr[c0 - 1][3]);
         let dc = tr[c0 - 1][3].hypot(tr[c0 - 1][4]);
-        println!("push {n}: centre at {:.1} deg at contact, surface coming at {:.1} mm/s (pusher {:.1} mm/s)", psi.to_degrees(), dc * tr[c0][7] * psi.sin() * 1e3, tr[c0 - 1][2].abs() * 1e3);
+        println!(
+            "push {n}: centre at {:.1} deg at contact, surface coming at {:.1} mm/s (pusher {:.1} mm/s)",
+            psi.to_degrees(),
+            dc * tr[c0][7] * psi.sin() * 1e3,
+            tr[c0 - 1][2].abs() * 1e3
+        );
         if std::env::var("TRACE").is_ok() {
             for r in &tr[c0.saturating_sub(3)..(rest + 3).min(tr.len())] {
-                println!("   t {:.3} slide {:9.1} um v {:7.1} mm/s part world ({:9.1}, {:9.1}) um F {:7.1} N part speed {:6.1} mm/s spindle {:.2} rad/s", r[0], r[1] * 1e6, r[2] * 1e3, r[3] * 1e6, r[4] * 1e6, r[5], r[6] * 1e3, r[7]);
+                println!(
+                    "   t {:.3} slide {:9.1} um v {:7.1} mm/s part world ({:9.1}, {:9.1}) um F {:7.1} N part speed {:6.1} mm/s spindle {:.2} rad/s",
+                    r[0],
+                    r[1] * 1e6,
+                    r[2] * 1e3,
+                    r[3] * 1e6,
+                    r[4] * 1e6,
+                    r[5],
+                    r[6] * 1e3,
+                    r[7]
+                );
             }
         }
         print!(
@@ -110,14 +125,30 @@ fn main() {
             // The travel the estimate assumed: it measured free_slide = moved - travel.
             let moved_true = part_move;
             let travel = moved_true - f.free_slide;
-            let obs = PushObservation { velocity: f.velocity, travel, decel: config.moves.accel, peak_force: None, free_slide: None, table_rate: tr[c0][7], offset: p.offset, profile: None };
+            let obs = PushObservation {
+                velocity: f.velocity,
+                travel,
+                decel: config.moves.accel,
+                peak_force: None,
+                free_slide: None,
+                table_rate: tr[c0][7],
+                offset: p.offset,
+                profile: None,
+            };
             let path = FinitePush { velocity: f.velocity, travel, decel: config.moves.accel };
             let out = simulate(&model, &path, path.end_time() + 1.0, None, Some(path.end_time())).unwrap();
             let still = (out.final_position - travel).max(0.0);
             let rigid = simulate(&config.reaction, &path, path.end_time() + 1.0, None, Some(path.end_time())).unwrap();
             let rigid_slide = (rigid.final_position - travel).max(0.0);
             println!("\n    rigid planner model: slide {:.1} um (measured / model {:.2})", rigid_slide * 1e6, f.free_slide / rigid_slide);
-            println!("    estimate: travel {:.1} um, measured slide {:.1} um -> mu {:.4}; model at nominal: 1-D slide {:.1} um, on the table {:.1} um", travel * 1e6, f.free_slide * 1e6, f.mu_static, still * 1e6, turning_table_slide(&model, still, &obs) * 1e6);
+            println!(
+                "    estimate: travel {:.1} um, measured slide {:.1} um -> mu {:.4}; model at nominal: 1-D slide {:.1} um, on the table {:.1} um",
+                travel * 1e6,
+                f.free_slide * 1e6,
+                f.mu_static,
+                still * 1e6,
+                turning_table_slide(&model, still, &obs) * 1e6
+            );
         } else {
             println!();
         }

@@ -48,7 +48,16 @@ fn main() {
     for k in 0..n {
         let s = seed * 1000 + k;
         let (off, dir) = random_offset(s, 1e-3, 20e-3);
-        let spec = RunSpec { station: station.clone(), part: part.clone(), true_part: Some(truth.clone()), config: config.clone(), seed: s, offset: off, direction: dir, pacing: Default::default() };
+        let spec = RunSpec {
+            station: station.clone(),
+            part: part.clone(),
+            true_part: Some(truth.clone()),
+            config: config.clone(),
+            seed: s,
+            offset: off,
+            direction: dir,
+            pacing: Default::default(),
+        };
         let out = run_cycle(&spec).unwrap();
         let centred = out.result.centered && out.final_offset_true() <= 2.5e-6;
         ok += centred as usize;
@@ -61,16 +70,35 @@ fn main() {
                     Event::PushPlanned(p) => {
                         let tr = out.pushes.get(i).map_or(f64::NAN, |t| t.before[0].hypot(t.before[1]) * 1e6);
                         i += 1;
-                        println!("  {:6.2} cycle {k} push {} est {:.1} (true {tr:.1}) um v {:.0} mm/min aim {:.1} deg", e.t, p.number, p.offset * 1e6, p.velocity * 6e4, p.aim_off_axis.to_degrees());
+                        println!(
+                            "  {:6.2} cycle {k} push {} est {:.1} (true {tr:.1}) um v {:.0} mm/min aim {:.1} deg",
+                            e.t,
+                            p.number,
+                            p.offset * 1e6,
+                            p.velocity * 6e4,
+                            p.aim_off_axis.to_degrees()
+                        );
                     }
-                    Event::PushJudged { number, offset_after, angular_error, .. } => println!("  {:6.2}    judged {number} after {:.1} um ang err {:.1} deg", e.t, offset_after * 1e6, angular_error.to_degrees()),
+                    Event::PushJudged { number, offset_after, angular_error, .. } => {
+                        println!("  {:6.2}    judged {number} after {:.1} um ang err {:.1} deg", e.t, offset_after * 1e6, angular_error.to_degrees())
+                    }
                     _ => {}
                 }
             }
             if let Event::FrictionEstimated(f) = &e.event {
                 errs.push(f.mu_static / truth.mu_static - 1.0);
                 if std::env::var("VERBOSE").is_ok() {
-                    println!("  cycle {k} push {} v {:.0} mm/min slide {:.1} um force {:?} -> mu {:.4} (force {:?}, slide {:?}) planning {:.4}", f.number, f.velocity * 6e4, f.free_slide * 1e6, f.peak_force, f.mu_static, f.from_force, f.from_slide, f.planning_mu_static);
+                    println!(
+                        "  cycle {k} push {} v {:.0} mm/min slide {:.1} um force {:?} -> mu {:.4} (force {:?}, slide {:?}) planning {:.4}",
+                        f.number,
+                        f.velocity * 6e4,
+                        f.free_slide * 1e6,
+                        f.peak_force,
+                        f.mu_static,
+                        f.from_force,
+                        f.from_slide,
+                        f.planning_mu_static
+                    );
                 }
             }
         }

@@ -56,7 +56,18 @@ fn main() {
         let t = r.cycle_time_s;
         println!(
             "| {} | {}/{} | {:.1} / {:.1} / {:.1} / {:.1} | {:.1} | {:.2} | {:.1} / {:.1} | {:?} |",
-            r.part, r.centered, r.cycles, t.mean, t.median, t.p95, t.max, r.pushes_mean, r.overshoots_per_cycle, r.angular_error_below_1mm_deg, r.angular_error_deg, r.faults
+            r.part,
+            r.centered,
+            r.cycles,
+            t.mean,
+            t.median,
+            t.p95,
+            t.max,
+            r.pushes_mean,
+            r.overshoots_per_cycle,
+            r.angular_error_below_1mm_deg,
+            r.angular_error_deg,
+            r.faults
         );
     }
 }

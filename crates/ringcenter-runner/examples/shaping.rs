@@ -31,7 +31,13 @@ fn main() {
         let c = spec(0, 1, 0, true).config;
         let t = ReactionTable::build(&c.reaction, &TableConfig::DEFAULT).unwrap();
         for i in 0..t.velocity.len() {
-            println!("v {:7.1} mm/min losses {:3} freq {:6.1} Hz free slide {:7.1} um", t.velocity[i] * 6e4, t.contact_losses[i], t.force_frequency[i], t.free_slide[i] * 1e6);
+            println!(
+                "v {:7.1} mm/min losses {:3} freq {:6.1} Hz free slide {:7.1} um",
+                t.velocity[i] * 6e4,
+                t.contact_losses[i],
+                t.force_frequency[i],
+                t.free_slide[i] * 1e6
+            );
         }
         return;
     }
@@ -56,13 +62,29 @@ fn main() {
         .map(|k| {
             let s = spec(pi, bs, k, on);
             let o = run_cycle(&s).unwrap();
-            (k, s.offset, o.result.centered && o.final_offset_true() <= 2.5e-6, o.result.cycle_time, o.result.pushes, o.overshoots(), o.result.fault.as_ref().map(|f| f.name().to_string()), o.final_offset_true(), o.result.final_offset_estimated.unwrap_or(f64::NAN))
+            (
+                k,
+                s.offset,
+                o.result.centered && o.final_offset_true() <= 2.5e-6,
+                o.result.cycle_time,
+                o.result.pushes,
+                o.overshoots(),
+                o.result.fault.as_ref().map(|f| f.name().to_string()),
+                o.final_offset_true(),
+                o.result.final_offset_estimated.unwrap_or(f64::NAN),
+            )
         })
         .collect();
     let mut times = vec![];
     for (k, off, ok, t, p, ov, f, fin, est) in &rows {
         times.push(*t);
-        println!("k{k:2} d0 {:6.2} mm ok {ok:5} t {t:6.2} pushes {p:2} over {ov} final {:.2} um est {:.2} um {}", off * 1e3, fin * 1e6, est * 1e6, f.clone().unwrap_or_default());
+        println!(
+            "k{k:2} d0 {:6.2} mm ok {ok:5} t {t:6.2} pushes {p:2} over {ov} final {:.2} um est {:.2} um {}",
+            off * 1e3,
+            fin * 1e6,
+            est * 1e6,
+            f.clone().unwrap_or_default()
+        );
     }
     times.sort_by(f64::total_cmp);
     println!("centred {}/{} median {:.2}", rows.iter().filter(|r| r.2).count(), n, times[n / 2 - 1] * 0.5 + times[n / 2] * 0.5);
@@ -86,17 +108,25 @@ fn detail(s: &RunSpec) {
                     (p.final_target - p.jump_in_target) * 1e6
                 );
             }
-            Event::PushDone(d) => println!("{:6.2}    done peak {:.0} N stroke err {:.1} um gap {:.1} um", e.t, d.peak_force, d.stroke_error * 1e6, d.remaining_gap * 1e6),
+            Event::PushDone(d) => {
+                println!("{:6.2}    done peak {:.0} N stroke err {:.1} um gap {:.1} um", e.t, d.peak_force, d.stroke_error * 1e6, d.remaining_gap * 1e6)
+            }
             Event::Phase { phase } => {
-                if matches!(phase, Phase::JumpIn | Phase::ControlledMove | Phase::Settle | Phase::Follow | Phase::WaitPushAngle) && std::env::var("PHASES").is_ok() {
+                if matches!(phase, Phase::JumpIn | Phase::ControlledMove | Phase::Settle | Phase::Follow | Phase::WaitPushAngle)
+                    && std::env::var("PHASES").is_ok()
+                {
                     println!("{:6.2}    phase {:?} (+{:.2})", e.t, phase, e.t - last_phase_t);
                 }
                 last_phase_t = e.t;
             }
             Event::SpindleSpeed { speed } => println!("{:6.2}    spindle {:.1} rpm", e.t, speed * 60.0 / std::f64::consts::TAU),
-            Event::Model { estimate: m, valid, .. } if std::env::var("MODELS").is_ok() => println!("{:6.2}    model d {:.2} um span {:.0} deg valid {}", e.t, m.offset * 1e6, m.span.to_degrees(), valid),
+            Event::Model { estimate: m, valid, .. } if std::env::var("MODELS").is_ok() => {
+                println!("{:6.2}    model d {:.2} um span {:.0} deg valid {}", e.t, m.offset * 1e6, m.span.to_degrees(), valid)
+            }
             Event::Fault(f) => println!("{:6.2} fault {:?}", e.t, f),
-            Event::PushJudged { number, offset_after, angular_error, .. } => println!("{:6.2}    judged {number} after {:.1} um ang err {:.1} deg", e.t, offset_after * 1e6, angular_error.to_degrees()),
+            Event::PushJudged { number, offset_after, angular_error, .. } => {
+                println!("{:6.2}    judged {number} after {:.1} um ang err {:.1} deg", e.t, offset_after * 1e6, angular_error.to_degrees())
+            }
             Event::Centred { offset, .. } => println!("{:6.2} centred est {:.2} um", e.t, offset * 1e6),
             _ => {}
         }
@@ -126,7 +156,12 @@ fn quantum_stats(pi: usize, bs: u64, n: usize, on: bool) {
                     let after = t.after[0].hypot(t.after[1]) * 1e6;
                     let before = t.before[0].hypot(t.before[1]) * 1e6;
                     let moved = (t.after[0] - t.before[0]).hypot(t.after[1] - t.before[1]) * 1e6;
-                    if p.aim_off_axis == 0.0 { qc.push(moved); radial.push(before - moved); } else { qo.push(moved); }
+                    if p.aim_off_axis == 0.0 {
+                        qc.push(moved);
+                        radial.push(before - moved);
+                    } else {
+                        qo.push(moved);
+                    }
                     if p.aim_off_axis == 0.0 {
                         land.push(after);
                         ang.push(t.angular_error.to_degrees().abs());
@@ -140,14 +175,37 @@ fn quantum_stats(pi: usize, bs: u64, n: usize, on: bool) {
     }
     let med = |v: &mut Vec<f64>| {
         v.sort_by(f64::total_cmp);
-        if v.is_empty() { f64::NAN } else { v[v.len() / 2] }
+        if v.is_empty() {
+            f64::NAN
+        } else {
+            v[v.len() / 2]
+        }
     };
     println!("fine pushes {}: after/before median {:.3}, |ang err| median {:.2} deg", fine.len(), med(&mut fine), med(&mut fine_ang));
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
-    let sd = |v: &[f64]| { let m = mean(v); (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / v.len() as f64).sqrt() };
-    println!("quantum moved: centre-aimed mean {:.2} sd {:.2} um, oblique mean {:.2} sd {:.2} um; centre radial error mean {:.2} sd {:.2}", mean(&qc), sd(&qc), mean(&qo), sd(&qo), mean(&radial), sd(&radial));
+    let sd = |v: &[f64]| {
+        let m = mean(v);
+        (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / v.len() as f64).sqrt()
+    };
+    println!(
+        "quantum moved: centre-aimed mean {:.2} sd {:.2} um, oblique mean {:.2} sd {:.2} um; centre radial error mean {:.2} sd {:.2}",
+        mean(&qc),
+        sd(&qc),
+        mean(&qo),
+        sd(&qo),
+        mean(&radial),
+        sd(&radial)
+    );
     let hit = land.iter().filter(|x| **x < 2.0).count();
-    println!("centre quantum pushes {}: landing median {:.2} um, {} within 2 um; |ang err| median {:.2} deg; oblique {} |ang err| median {:.2} deg", land.len(), med(&mut land), hit, med(&mut ang), oblique.len(), med(&mut oblique));
+    println!(
+        "centre quantum pushes {}: landing median {:.2} um, {} within 2 um; |ang err| median {:.2} deg; oblique {} |ang err| median {:.2} deg",
+        land.len(),
+        med(&mut land),
+        hit,
+        med(&mut ang),
+        oblique.len(),
+        med(&mut oblique)
+    );
 }
 
 /// Where part 4's cycle time goes: seconds per cycle in each phase up to the centred decision,

@@ -40,14 +40,34 @@ fn main() {
             .map(|k| {
                 let s = cycle_seed(seed, pi, k);
                 let (offset, direction) = random_offset(s, 1e-3, 20e-3);
-                let spec = RunSpec { station: station.clone(), part: part.clone(), true_part: None, config: config.clone(), seed: s, offset, direction, pacing: Default::default() };
+                let spec = RunSpec {
+                    station: station.clone(),
+                    part: part.clone(),
+                    true_part: None,
+                    config: config.clone(),
+                    seed: s,
+                    offset,
+                    direction,
+                    pacing: Default::default(),
+                };
                 run_cycle(&spec).unwrap()
             })
             .collect();
         let r = summarise(&part.name, &config, &outcomes);
         println!(
             "{:14} {:2}/{} mean {:5.1} median {:5.1} p95 {:5.1} max {:5.1} pushes {:4.1} over {:4.2} ang {:4.1}/{:4.1} {:?}",
-            r.part, r.centered, r.cycles, r.cycle_time_s.mean, r.cycle_time_s.median, r.cycle_time_s.p95, r.cycle_time_s.max, r.pushes_mean, r.overshoots_per_cycle, r.angular_error_below_1mm_deg, r.angular_error_deg, r.faults
+            r.part,
+            r.centered,
+            r.cycles,
+            r.cycle_time_s.mean,
+            r.cycle_time_s.median,
+            r.cycle_time_s.p95,
+            r.cycle_time_s.max,
+            r.pushes_mean,
+            r.overshoots_per_cycle,
+            r.angular_error_below_1mm_deg,
+            r.angular_error_deg,
+            r.faults
         );
         if std::env::var("PSTATS").is_ok() {
             let mut acc: BTreeMap<String, f64> = BTreeMap::new();

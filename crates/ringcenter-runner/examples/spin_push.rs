@@ -70,15 +70,33 @@ fn main() {
             let m = (c[0] - before[0]).hypot(c[1] - before[1]);
             println!("first re-stick at {:.3} s: moved {:.0} um (slide {:.0} um past travel)", t, m * 1e6, (m - travel) * 1e6);
             slid = false;
-            if std::env::var("ALL").is_err() { break; }
+            if std::env::var("ALL").is_err() {
+                break;
+            }
         }
         max_speed = max_speed.max(o.part_velocity[0].hypot(o.part_velocity[1]));
         if std::env::var("TRACE").is_ok() && (t * 1e3).round() as i64 % 20 == 0 {
-            println!("  t {:.3} part ({:8.2}, {:8.2}) mm v ({:7.1}, {:7.1}) mm/s {:?} F {:.0} slide {:.2} mm", t, o.part_centre[0] * 1e3, o.part_centre[1] * 1e3, o.part_velocity[0] * 1e3, o.part_velocity[1] * 1e3, o.part_mode, o.contact_force, o.slide_position * 1e3);
+            println!(
+                "  t {:.3} part ({:8.2}, {:8.2}) mm v ({:7.1}, {:7.1}) mm/s {:?} F {:.0} slide {:.2} mm",
+                t,
+                o.part_centre[0] * 1e3,
+                o.part_centre[1] * 1e3,
+                o.part_velocity[0] * 1e3,
+                o.part_velocity[1] * 1e3,
+                o.part_mode,
+                o.contact_force,
+                o.slide_position * 1e3
+            );
         }
     }
     let o = sim.oracle();
     let after = o.part_centre;
     let mv = (after[0] - before[0]).hypot(after[1] - before[1]);
-    println!("moved {:.0} um in the table frame (slide {:.0} um past travel), peak force {:.0} N, peak part speed {:.0} mm/s", mv * 1e6, (mv - travel) * 1e6, peak, max_speed * 1e3);
+    println!(
+        "moved {:.0} um in the table frame (slide {:.0} um past travel), peak force {:.0} N, peak part speed {:.0} mm/s",
+        mv * 1e6,
+        (mv - travel) * 1e6,
+        peak,
+        max_speed * 1e3
+    );
 }

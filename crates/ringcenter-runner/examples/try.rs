@@ -29,7 +29,14 @@ fn main() {
     let mut k = 0;
     for e in out.log.iter() {
         match &e.event {
-            Event::PushPlanned(p) if out.pushes.get(k).is_none() => println!("{:6.2} push {} planned, never started: d {:.2} um theta_start {:.4} v {:.0} mm/min", e.t, p.number, p.offset * 1e6, p.theta_start, p.velocity * 6e4),
+            Event::PushPlanned(p) if out.pushes.get(k).is_none() => println!(
+                "{:6.2} push {} planned, never started: d {:.2} um theta_start {:.4} v {:.0} mm/min",
+                e.t,
+                p.number,
+                p.offset * 1e6,
+                p.theta_start,
+                p.velocity * 6e4
+            ),
             Event::PushPlanned(p) => {
                 let t = out.pushes.get(k);
                 k += 1;
@@ -40,15 +47,25 @@ fn main() {
                     println!("{:6.2} push {:2} est d {:8.1} um (true {:8.1}) v {:6.0} mm/min lead {:5.1} deg -> true after {:8.1} moved {:8.1} ang {:6.1} deg over {}", e.t, p.number, p.offset * 1e6, tb, p.velocity * 6e4, p.lead_angle.to_degrees(), ta, mv, t.angular_error.to_degrees(), t.overshoot);
                     if verbose {
                         println!("         theta_start {:.4} aim_off {:.3}", p.theta_start, p.aim_off_axis);
-                        println!("         plan dist {:.1} um jump-in {:.4} final {:.4} P {:.1} um", p.distance * 1e6, p.jump_in_target * 1e3, p.final_target * 1e3, p.adaptation * 1e6);
+                        println!(
+                            "         plan dist {:.1} um jump-in {:.4} final {:.4} P {:.1} um",
+                            p.distance * 1e6,
+                            p.jump_in_target * 1e3,
+                            p.final_target * 1e3,
+                            p.adaptation * 1e6
+                        );
                     }
                 }
             }
-            Event::PushDone(o) if verbose => println!("{:6.2}   done peak {:.1} N gap {:.1} um stroke err {:.2} um", e.t, o.peak_force, o.remaining_gap * 1e6, o.stroke_error * 1e6),
+            Event::PushDone(o) if verbose => {
+                println!("{:6.2}   done peak {:.1} N gap {:.1} um stroke err {:.2} um", e.t, o.peak_force, o.remaining_gap * 1e6, o.stroke_error * 1e6)
+            }
             Event::Adaptation(a) if verbose => println!("{:6.2}   adapt {:?}", e.t, a),
             Event::Phase { phase } if verbose => println!("{:6.2}   phase {:?}", e.t, phase),
             Event::SpindleSpeed { speed } if verbose => println!("{:6.2}   spindle {:.1} rpm", e.t, speed * 60.0 / std::f64::consts::TAU),
-            Event::Model { estimate: m, valid, .. } if std::env::var("MODELS").is_ok() => println!("{:6.2}   model d {:.2} um span {:.0} deg valid {}", e.t, m.offset * 1e6, m.span.to_degrees(), valid),
+            Event::Model { estimate: m, valid, .. } if std::env::var("MODELS").is_ok() => {
+                println!("{:6.2}   model d {:.2} um span {:.0} deg valid {}", e.t, m.offset * 1e6, m.span.to_degrees(), valid)
+            }
             Event::Fault(f) => println!("{:6.2} fault {:?}", e.t, f),
             Event::Centred { offset, .. } => println!("{:6.2} centred est {:.2} um", e.t, offset * 1e6),
             _ => {}

@@ -69,11 +69,7 @@ pub fn random_offset(seed: u64, min: f64, max: f64) -> (f64, f64) {
 
 pub fn run_cycle(spec: &RunSpec) -> Result<RunOutcome, String> {
     let truth = spec.true_part.as_ref().unwrap_or(&spec.part);
-    let opt = SimOptions {
-        seed: spec.seed,
-        part_centre: [spec.offset * spec.direction.cos(), spec.offset * spec.direction.sin()],
-        ..SimOptions::default()
-    };
+    let opt = SimOptions { seed: spec.seed, part_centre: [spec.offset * spec.direction.cos(), spec.offset * spec.direction.sin()], ..SimOptions::default() };
     let mut sim = SimStation::new(&spec.station, truth, &opt);
     let info = ringcenter_hal::Station::info(&sim).clone();
     let mut cycle = Cycle::new(spec.config.clone(), info)?;

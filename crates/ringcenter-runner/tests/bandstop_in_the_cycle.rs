@@ -42,7 +42,14 @@ fn shaped_pushes_overshoot_less_on_the_heavy_part() {
     let (on, off) = (batch(true), batch(false));
     println!(
         "overshoots per cycle {:.2} -> {:.2}, pushes {:.1} -> {:.1}, centred {} -> {}, median {:.1} -> {:.1} s",
-        off.overshoots_per_cycle, on.overshoots_per_cycle, off.pushes_mean, on.pushes_mean, off.centered, on.centered, off.cycle_time_s.median, on.cycle_time_s.median
+        off.overshoots_per_cycle,
+        on.overshoots_per_cycle,
+        off.pushes_mean,
+        on.pushes_mean,
+        off.centered,
+        on.centered,
+        off.cycle_time_s.median,
+        on.cycle_time_s.median
     );
     assert_eq!(on.centered, on.cycles, "faults with shaping: {:?}", on.faults);
     assert!(on.overshoots_per_cycle < off.overshoots_per_cycle);

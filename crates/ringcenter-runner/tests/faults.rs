@@ -76,7 +76,16 @@ fn spindle_above_the_centrifugal_limit_slips_and_is_never_centred() {
     // Above its centrifugal limit the cycle spins up at 5 % of the station's acceleration (it
     // has no friction budget left): lift that too, or 60 s pass before the table gets there.
     station.spindle.max_accel_rpm_per_s = 600.0;
-    let spec = ringcenter_runner::RunSpec { station, part: part.clone(), true_part: None, config: cfg, seed: 9, offset: 3e-3, direction: 1.0, pacing: Default::default() };
+    let spec = ringcenter_runner::RunSpec {
+        station,
+        part: part.clone(),
+        true_part: None,
+        config: cfg,
+        seed: 9,
+        offset: 3e-3,
+        direction: 1.0,
+        pacing: Default::default(),
+    };
     let o = ringcenter_runner::run_cycle(&spec).unwrap();
     assert!(!o.result.centered, "{:?}", o.result);
     assert!(o.last.events.breakaways > 0, "the part really slipped: {:?}", o.result);
@@ -89,7 +98,16 @@ fn a_cycle_centred_before_the_timeout_is_not_failed_by_its_retract() {
     let spec = |timeout: f64| {
         let mut cfg = common::config(&part);
         cfg.timeout = timeout;
-        ringcenter_runner::RunSpec { station: common::station(), part: part.clone(), true_part: None, config: cfg, seed: 3, offset: 5e-3, direction: 0.5, pacing: Default::default() }
+        ringcenter_runner::RunSpec {
+            station: common::station(),
+            part: part.clone(),
+            true_part: None,
+            config: cfg,
+            seed: 3,
+            offset: 5e-3,
+            direction: 0.5,
+            pacing: Default::default(),
+        }
     };
     let first = ringcenter_runner::run_cycle(&spec(60.0)).unwrap();
     assert!(first.result.centered, "{:?}", first.result);

@@ -23,7 +23,13 @@ fn fixed_velocities_limit_cycle_the_energy_balance_centres() {
         let slow = fixed(Some(500.0), seed, 5e-3);
         let energy = fixed(None, seed, 5e-3);
         let best = |o: &ringcenter_runner::RunOutcome| o.pushes.iter().map(|p| p.after[0].hypot(p.after[1])).fold(f64::INFINITY, f64::min);
-        eprintln!("seed {seed}: closest 2000 mm/min {:.1} um, 500 mm/min {:.1} um; energy balance {:.1} s, {} pushes", best(&fast) * 1e6, best(&slow) * 1e6, energy.result.cycle_time, energy.result.pushes);
+        eprintln!(
+            "seed {seed}: closest 2000 mm/min {:.1} um, 500 mm/min {:.1} um; energy balance {:.1} s, {} pushes",
+            best(&fast) * 1e6,
+            best(&slow) * 1e6,
+            energy.result.cycle_time,
+            energy.result.pushes
+        );
         assert!(!fast.result.centered && !slow.result.centered, "seed {seed}");
         // Far from centre: the 2000 mm/min pushes never get below 100 um (thesis ~1 mm), the
         // 500 mm/min ones never below 30 um (thesis ~70 um; tens of um).

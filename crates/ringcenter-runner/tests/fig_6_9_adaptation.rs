@@ -19,7 +19,14 @@ fn adaptation_absorbs_a_20_um_gap_error() {
     for seed in [5, 6] {
         let off = gap_error(false, seed, 2e-3);
         let on = gap_error(true, seed, 2e-3);
-        eprintln!("seed {seed}: without adaptation {} pushes, true final {:.1} um, {:?}; with it centred in {:.1} s, {} pushes", off.result.pushes, off.final_offset_true() * 1e6, off.result.fault.as_ref().map(|f| f.name()), on.result.cycle_time, on.result.pushes);
+        eprintln!(
+            "seed {seed}: without adaptation {} pushes, true final {:.1} um, {:?}; with it centred in {:.1} s, {} pushes",
+            off.result.pushes,
+            off.final_offset_true() * 1e6,
+            off.result.fault.as_ref().map(|f| f.name()),
+            on.result.cycle_time,
+            on.result.pushes
+        );
         assert!(!off.result.centered, "seed {seed}: centred without adaptation {:?}", off.result);
         assert!(on.result.centered && on.final_offset_true() <= 2.5e-6, "seed {seed}: {:?} true {:.2} um", on.result, on.final_offset_true() * 1e6);
     }

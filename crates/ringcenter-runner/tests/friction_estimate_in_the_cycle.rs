@@ -24,7 +24,16 @@ fn errors(factor: f64, shaped: bool, n: u64) -> (f64, f64, f64, usize) {
     for k in 0..n {
         let seed = 5000 + k;
         let (offset, direction) = random_offset(seed, 1e-3, 20e-3);
-        let spec = RunSpec { station: station.clone(), part: p.clone(), true_part: Some(truth.clone()), config: config.clone(), seed, offset, direction, pacing: Default::default() };
+        let spec = RunSpec {
+            station: station.clone(),
+            part: p.clone(),
+            true_part: Some(truth.clone()),
+            config: config.clone(),
+            seed,
+            offset,
+            direction,
+            pacing: Default::default(),
+        };
         let out = run_cycle(&spec).unwrap();
         e.extend(out.log.iter().filter_map(|t| match &t.event {
             Event::FrictionEstimated(f) => Some(f.mu_static / truth.mu_static - 1.0),

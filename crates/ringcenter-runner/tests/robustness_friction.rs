@@ -26,7 +26,16 @@ fn batch(part: &str, factor: f64, estimation: bool, n: u64) -> (usize, f64) {
     for k in 0..n {
         let seed = 5000 + k;
         let (offset, direction) = random_offset(seed, 1e-3, 20e-3);
-        let spec = RunSpec { station: station.clone(), part: p.clone(), true_part: Some(truth.clone()), config: config.clone(), seed, offset, direction, pacing: Default::default() };
+        let spec = RunSpec {
+            station: station.clone(),
+            part: p.clone(),
+            true_part: Some(truth.clone()),
+            config: config.clone(),
+            seed,
+            offset,
+            direction,
+            pacing: Default::default(),
+        };
         let out = run_cycle(&spec).unwrap();
         ok += (out.result.centered && out.final_offset_true() <= 2.5e-6) as usize;
         pushes += out.result.pushes;
@@ -100,7 +109,16 @@ fn light_part_below_the_probe_force_faults_as_running_away() {
     for k in 0..3 {
         let seed = 5000 + k;
         let (offset, direction) = random_offset(seed, 1e-3, 20e-3);
-        let spec = RunSpec { station: station.clone(), part: p.clone(), true_part: Some(truth.clone()), config: config.clone(), seed, offset, direction, pacing: Default::default() };
+        let spec = RunSpec {
+            station: station.clone(),
+            part: p.clone(),
+            true_part: Some(truth.clone()),
+            config: config.clone(),
+            seed,
+            offset,
+            direction,
+            pacing: Default::default(),
+        };
         let out = run_cycle(&spec).unwrap();
         match &out.result.fault {
             Some(Fault::PartRunsAway { detail }) => assert!(detail.contains("0.69 N"), "{detail}"),

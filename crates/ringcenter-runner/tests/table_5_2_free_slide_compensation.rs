@@ -27,7 +27,14 @@ fn table_5_2_compensation_means_fewer_overshoots_fewer_pushes_shorter_cycles() {
         let off = batch(part, false);
         println!(
             "{part}: overshoots {:.2} -> {:.2}, pushes {:.1} -> {:.1}, mean time {:.1} -> {:.1} s, centred {} -> {} of 12",
-            off.overshoots_per_cycle, on.overshoots_per_cycle, off.pushes_mean, on.pushes_mean, off.cycle_time_s.mean, on.cycle_time_s.mean, off.centered, on.centered
+            off.overshoots_per_cycle,
+            on.overshoots_per_cycle,
+            off.pushes_mean,
+            on.pushes_mean,
+            off.cycle_time_s.mean,
+            on.cycle_time_s.mean,
+            off.centered,
+            on.centered
         );
         assert!(on.overshoots_per_cycle < off.overshoots_per_cycle, "{part}: overshoots");
         assert!(on.pushes_mean < off.pushes_mean, "{part}: pushes");

@@ -28,12 +28,7 @@ fn main() {
         }
     });
     let secs = t.elapsed().as_secs_f64();
-    println!(
-        "  = {:.2e} RK4 steps/s, {:.0}x real time at {} Hz",
-        (samples * p.substeps) as f64 / secs,
-        samples as f64 / p.sample_rate / secs,
-        p.sample_rate
-    );
+    println!("  = {:.2e} RK4 steps/s, {:.0}x real time at {} Hz", (samples * p.substeps) as f64 / secs, samples as f64 / p.sample_rate / secs, p.sample_rate);
     let n = 10_000_000;
     let mut ppr = Ppr::new(PprParams::PAPER).unwrap();
     rate("law: PPR update", "updates", n, || {

@@ -83,7 +83,8 @@ fn main() {
             let r = landing_position(&rigid, v, travel, accel).unwrap();
             let c = landing_position(&servo, v, travel, accel).unwrap();
             let d = twin.part_displacement_um * 1e-6 - travel;
-            let obs = PushObservation { velocity: v, travel, decel: accel, peak_force: None, free_slide: Some(d), table_rate: 0.0, offset: 20e-3, profile: None };
+            let obs =
+                PushObservation { velocity: v, travel, decel: accel, peak_force: None, free_slide: Some(d), table_rate: 0.0, offset: 20e-3, profile: None };
             let nominal = |m: &ReactionParams| ReactionParams { mu_static: 0.15, mu_kinetic: 0.1125, ..*m };
             let mu = |m: &ReactionParams| estimate_push(&nominal(m), &obs).unwrap().map_or(f64::NAN, |e| e.mu_static);
             println!(

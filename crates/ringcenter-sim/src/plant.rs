@@ -249,10 +249,7 @@ impl Model {
                     let zd = [x.v[0] - da[0], x.v[1] - da[1]];
                     d.p = x.v;
                     d.anchor = da;
-                    d.v = [
-                        (f[0] + cor[0] - sigma0 * z[0] - sigma1 * zd[0]) / m,
-                        (f[1] + cor[1] - sigma0 * z[1] - sigma1 * zd[1]) / m,
-                    ];
+                    d.v = [(f[0] + cor[0] - sigma0 * z[0] - sigma1 * zd[0]) / m, (f[1] + cor[1] - sigma0 * z[1] - sigma1 * zd[1]) / m];
                 }
             },
             PartMode::Sliding => {
@@ -479,11 +476,7 @@ impl Plant {
                     self.events.breakaways += 1;
                     self.events.last_breakaway_at = at;
                     let speed = norm(self.x.v);
-                    self.modes.slide_dir = if speed > 1e-12 {
-                        [self.x.v[0] / speed, self.x.v[1] / speed]
-                    } else {
-                        unit_or(f.applied, self.modes.slide_dir)
-                    };
+                    self.modes.slide_dir = if speed > 1e-12 { [self.x.v[0] / speed, self.x.v[1] / speed] } else { unit_or(f.applied, self.modes.slide_dir) };
                     self.modes.part = PartMode::Sliding;
                 }
                 PartMode::Stuck => {

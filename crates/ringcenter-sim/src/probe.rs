@@ -131,13 +131,7 @@ fn contact_at(p: &ProbeParams, slide: f64, sx: Option<f64>) -> ProbeContact {
     };
     let over_range = raw >= p.stroke;
     let bottomed_out = raw <= 0.0;
-    ProbeContact {
-        surface_x: sx,
-        extension: raw.clamp(0.0, p.stroke),
-        touching: !over_range,
-        over_range,
-        bottomed_out,
-    }
+    ProbeContact { surface_x: sx, extension: raw.clamp(0.0, p.stroke), touching: !over_range, over_range, bottomed_out }
 }
 
 /// Gauging force magnitude, N: zero at full extension, `max_force` fully pushed in.

@@ -47,14 +47,7 @@ impl PushSpec {
         let mut out = vec![0.0; ShapedPush::new(filter.clone(), grid)?.max_len()];
         let summary = shape_push(filter, &grid, &mut out)?;
         out.truncate(summary.samples);
-        let spec = PushSpec {
-            velocity,
-            distance,
-            gap,
-            settle: 0.3,
-            profile: Some(out),
-            push_end: Some(grid.n_total as f64 * period),
-        };
+        let spec = PushSpec { velocity, distance, gap, settle: 0.3, profile: Some(out), push_end: Some(grid.n_total as f64 * period) };
         Ok((spec, summary))
     }
 }

@@ -282,11 +282,7 @@ impl Station for SimStation {
             }
         }
         let ext = ext.clamp(0.0, pp.probe.stroke);
-        let probe = ProbeReading {
-            counts: (ext / pp.probe.m_per_count).round() as i64,
-            over_range: c.over_range,
-            bottomed_out: c.bottomed_out,
-        };
+        let probe = ProbeReading { counts: (ext / pp.probe.m_per_count).round() as i64, over_range: c.over_range, bottomed_out: c.bottomed_out };
         let f = if self.plant.modes.contact { self.plant.last_forces.contact.max(0.0) } else { 0.0 };
         let fs = &pp.force;
         let full_scale = fs.range * fs.v_per_n;

@@ -54,13 +54,7 @@ fn assert_steadied(c: &PushOutcome, b: &PushOutcome, what: &str) {
     assert_eq!(b.contact_losses_after_first_contact, 0, "{what}: contact lost while pushing: {b:?}");
     let swing = 1.0 - b.force_swing_n / c.force_swing_n;
     let fluct = 1.0 - b.position_fluctuation_um / c.position_fluctuation_um;
-    assert!(
-        swing >= 0.60,
-        "{what}: force swing {:.1} N -> {:.1} N, down {:.0}% (want >= 60%)",
-        c.force_swing_n,
-        b.force_swing_n,
-        100.0 * swing
-    );
+    assert!(swing >= 0.60, "{what}: force swing {:.1} N -> {:.1} N, down {:.0}% (want >= 60%)", c.force_swing_n, b.force_swing_n, 100.0 * swing);
     assert!(
         fluct >= 0.50,
         "{what}: position fluctuation {:.1} um -> {:.1} um, down {:.0}% (want >= 50%)",

@@ -39,13 +39,8 @@ fn estimator() -> FrictionEstimator {
         bias_force: s.probe.force_at_face_n(),
         slide: Some(ServoSlide::triple_pole(s.slide.moving_mass_kg, s.slide.stiffness_bandwidth_hz, s.slide.servo_rate_hz).unwrap()),
     };
-    let mu: Vec<f64> = (0..12)
-        .map(|i| NOMINAL_MU * (0.5 + 0.1 * i as f64))
-        .collect();
-    let v: Vec<f64> = [500.0, 750.0, 1000.0, 1500.0, 2000.0, 3000.0, 4000.0, 5000.0]
-        .iter()
-        .map(|&v| mm_per_min(v))
-        .collect();
+    let mu: Vec<f64> = (0..12).map(|i| NOMINAL_MU * (0.5 + 0.1 * i as f64)).collect();
+    let v: Vec<f64> = [500.0, 750.0, 1000.0, 1500.0, 2000.0, 3000.0, 4000.0, 5000.0].iter().map(|&v| mm_per_min(v)).collect();
     FrictionEstimator::build(&nominal, &mu, &v, &TableConfig::DEFAULT).unwrap()
 }
 
@@ -57,15 +52,11 @@ fn twin_push(mu: f64, v: f64) -> PushOutcome {
     let accel = s.slide.max_accel_mm_per_s2 * 1e-3;
     let mut spec = PushSpec::new(v, v * TableConfig::DEFAULT.duration(v));
     spec.gap = v * v / (2.0 * accel) + 0.5e-3;
-    run_push(&mut SimStation::new(&s, &p, &SimOptions::default()), &spec)
-        .unwrap()
-        .0
+    run_push(&mut SimStation::new(&s, &p, &SimOptions::default()), &spec).unwrap().0
 }
 
 fn estimate(est: &FrictionEstimator, o: &PushOutcome, v: f64) -> FrictionEstimate {
-    est.estimate(Some(o.peak_force_n), Some(o.max_free_sliding_um * 1e-6), v)
-        .unwrap()
-        .unwrap()
+    est.estimate(Some(o.peak_force_n), Some(o.max_free_sliding_um * 1e-6), v).unwrap().unwrap()
 }
 
 /// What carries over from model to twin: the peak force's sensitivity to mu (thesis eq. 6.5,
@@ -78,17 +69,9 @@ fn friction_force_sensitivity_carries_over_to_the_twin() {
     for &vm in &[3000.0, 5000.0] {
         let v = mm_per_min(vm);
         let slope = (twin_push(0.20, v).peak_force_n - twin_push(0.10, v).peak_force_n) / 0.10;
-        let c1 = est
-            .fits
-            .iter()
-            .find(|f| (f.velocity - v).abs() < 1e-9)
-            .unwrap()
-            .c1;
+        let c1 = est.fits.iter().find(|f| (f.velocity - v).abs() < 1e-9).unwrap().c1;
         eprintln!("{vm} mm/min: twin dF/dmu {slope:.1} N, model {c1:.1} N");
-        assert!(
-            (slope - c1).abs() <= 0.2 * c1,
-            "{vm} mm/min: twin dF/dmu {slope:.1} N, model {c1:.1} N"
-        );
+        assert!((slope - c1).abs() <= 0.2 * c1, "{vm} mm/min: twin dF/dmu {slope:.1} N, model {c1:.1} N");
     }
 }
 
@@ -111,7 +94,13 @@ fn friction_estimate_within_10_percent_at_3000_mm_per_min_and_above() {
             let err = (e.mu_static - mu) / mu;
             eprintln!(
                 "mu {mu} v {vm}: peak {:.1} N slide {:.0} um -> force {:?} slide {:?} combined {:.4} ({:+.1}%) w_F {:.2}",
-                o.peak_force_n, o.max_free_sliding_um, e.from_force, e.from_slide, e.mu_static, 100.0 * err, e.force_weight
+                o.peak_force_n,
+                o.max_free_sliding_um,
+                e.from_force,
+                e.from_slide,
+                e.mu_static,
+                100.0 * err,
+                e.force_weight
             );
             worst = worst.max(err.abs());
             worst_slide = worst_slide.max((e.from_slide.unwrap() - mu).abs() / mu);

@@ -58,7 +58,13 @@ fn permanent_after(fraction: f64) -> f64 {
     let mut k = 0;
     run_until(&mut sim, 4.0, 1e-3, |sim| {
         k += 1;
-        let ramp = if k <= 1000 { k as f64 / 1000.0 } else if k <= 2000 { 1.0 } else { (3000.0 - k as f64).max(0.0) / 1000.0 };
+        let ramp = if k <= 1000 {
+            k as f64 / 1000.0
+        } else if k <= 2000 {
+            1.0
+        } else {
+            (3000.0 - k as f64).max(0.0) / 1000.0
+        };
         sim.set_external_force([fraction * fs * ramp, 0.0]);
     });
     let o = sim.oracle();

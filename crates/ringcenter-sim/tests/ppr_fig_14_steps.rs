@@ -35,7 +35,11 @@ fn no_pid_candidate_settles_under_1_s_without_10_pct_overshoot() {
             assert!(
                 c.worst_overshoot_pct() >= 10.0,
                 "K_p {} K_i {} K_d {}: settles in {:?} s with {} %",
-                c.kp_v_per_mm, c.ki_v_per_mm_s, c.kd_v_s_per_mm, c.worst_settling(), c.worst_overshoot_pct()
+                c.kp_v_per_mm,
+                c.ki_v_per_mm_s,
+                c.kd_v_s_per_mm,
+                c.worst_settling(),
+                c.worst_overshoot_pct()
             );
         }
     }

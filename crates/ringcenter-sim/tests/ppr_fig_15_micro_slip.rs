@@ -14,10 +14,7 @@ fn correction_time(run: &StepRun, slip_time: f64) -> Option<f64> {
     let after: Vec<_> = run.samples.iter().filter(|s| s.time > slip_time).collect();
     let last_out = after.iter().rposition(|s| (s.target - s.position).abs() > 1e-6);
     let start = last_out.map_or(0, |k| k + 1);
-    after[start..]
-        .iter()
-        .find(|s| (s.target - s.position).abs() <= TARGET_REGION)
-        .map(|s| s.time - slip_time)
+    after[start..].iter().find(|s| (s.target - s.position).abs() <= TARGET_REGION).map(|s| s.time - slip_time)
 }
 
 /// A 0.05 mm step, settled by 1.5 s, then the table slips 1 um past the target.

@@ -48,7 +48,8 @@ fn reading_is_the_exact_intersection() {
 fn gauging_force_rises_to_0_7_n_at_full_stroke() {
     let s = station();
     let p = ringcenter_sim::SimParams::new(&s, &part("thesis-part-1")).probe;
-    let at = |extension: f64| ProbeContact { surface_x: Some(0.0), extension, touching: extension < p.stroke, over_range: false, bottomed_out: extension <= 0.0 };
+    let at =
+        |extension: f64| ProbeContact { surface_x: Some(0.0), extension, touching: extension < p.stroke, over_range: false, bottomed_out: extension <= 0.0 };
     assert!((gauging_force(&p, &at(0.0)) - 0.7).abs() < 1e-12);
     assert!((gauging_force(&p, &at(p.stroke / 2.0)) - 0.35).abs() < 1e-12);
     assert_eq!(gauging_force(&p, &at(p.stroke)), 0.0);

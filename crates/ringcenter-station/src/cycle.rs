@@ -15,8 +15,8 @@ use crate::config::CycleConfig;
 use crate::events::{Event, EventLog, Fault, FrictionRecord, Phase, PushOutcome, PushPlanRecord, Sample};
 use crate::form::FormMap;
 use ringcenter_core::following::Follower;
-use ringcenter_core::geometry::validity::Decision;
 use ringcenter_core::geometry::roller::RollerTip;
+use ringcenter_core::geometry::validity::Decision;
 use ringcenter_core::geometry::{AnyEstimator, Estimate, Estimator};
 use ringcenter_core::planning::adaptation::{Adaptation, Centre};
 use ringcenter_core::planning::compensation::CompensationConfig;
@@ -431,11 +431,7 @@ impl Cycle {
                         self.fail(t, Fault::EStop, station);
                         return;
                     }
-                    let trapezoid = Command::SlideMove {
-                        target: p.plan.push.final_target,
-                        velocity: p.plan.push.push_velocity,
-                        accel: p.plan.push.accel,
-                    };
+                    let trapezoid = Command::SlideMove { target: p.plan.push.final_target, velocity: p.plan.push.push_velocity, accel: p.plan.push.accel };
                     // Shaped only if planned shaped (its lead holds the filter's lag); from the
                     // slide's actual position, so the stream ends on the final target.
                     let cmd = match &self.planner.shaping {
@@ -926,8 +922,7 @@ impl Cycle {
         if !shape {
             planner.shaping = None;
         }
-        planner.moves.safety_gap =
-            (0.25 * e.offset + 10.0 * band + 10e-6).clamp(self.cfg.safety_gap_min, self.cfg.moves.safety_gap);
+        planner.moves.safety_gap = (0.25 * e.offset + 10.0 * band + 10e-6).clamp(self.cfg.safety_gap_min, self.cfg.moves.safety_gap);
         if planner.shaping.is_some() {
             // The filter shapes the command from its first sample: meet the part in its start.
             planner.moves.safety_gap = self.cfg.safety_gap_min.max(3.0 * band);
@@ -1062,11 +1057,7 @@ impl Cycle {
         let number = self.pushes;
         let rec = self.plan_record(number, &plan, &before, detour, quantum_beta);
         self.log.push(t, Event::PushPlanned(rec));
-        let cmd = Command::SlideMove {
-            target: plan.push.jump_in_target,
-            velocity: plan.push.rapid_velocity,
-            accel: plan.push.accel,
-        };
+        let cmd = Command::SlideMove { target: plan.push.jump_in_target, velocity: plan.push.rapid_velocity, accel: plan.push.accel };
         if self.command(t, station, cmd) {
             self.collecting = false;
             let response = if before.offset > self.cfg.adaptation_config.learn_below { self.adaptation.response() } else { 1.0 };
@@ -1226,4 +1217,3 @@ fn median_near(v: &[f64], prior: f64) -> f64 {
         b
     }
 }
-

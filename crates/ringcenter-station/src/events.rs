@@ -31,19 +31,37 @@ pub enum Phase {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "reason", rename_all = "snake_case")]
 pub enum Fault {
-    Timeout { after_s: f64 },
-    Collision { force_n: f64 },
-    UnplannedContact { force_n: f64 },
+    Timeout {
+        after_s: f64,
+    },
+    Collision {
+        force_n: f64,
+    },
+    UnplannedContact {
+        force_n: f64,
+    },
     EStop,
-    NoPart { detail: String },
-    PartSlipped { detail: String },
+    NoPart {
+        detail: String,
+    },
+    PartSlipped {
+        detail: String,
+    },
     /// A push left the part much further off centre than it found it: friction could not stop
     /// it against the probe's gauging force (the station's envelope, thesis ch. 3).
-    PartRunsAway { detail: String },
+    PartRunsAway {
+        detail: String,
+    },
     ProbeOverRange,
-    SensorFault { detail: String },
-    TooManyPushes { pushes: usize },
-    Planning { detail: String },
+    SensorFault {
+        detail: String,
+    },
+    TooManyPushes {
+        pushes: usize,
+    },
+    Planning {
+        detail: String,
+    },
 }
 
 impl Fault {
@@ -134,19 +152,38 @@ pub struct FrictionRecord {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "event", rename_all = "snake_case")]
 pub enum Event {
-    Phase { phase: Phase },
+    Phase {
+        phase: Phase,
+    },
     Sample(Sample),
-    Model { estimate: Estimate, sem: Decision, covariance: Decision, valid: bool },
+    Model {
+        estimate: Estimate,
+        sem: Decision,
+        covariance: Decision,
+        valid: bool,
+    },
     PushPlanned(PushPlanRecord),
-    PushStarted { number: usize },
+    PushStarted {
+        number: usize,
+    },
     PushDone(PushOutcome),
     /// The first valid model after a push: the estimated offset it left.
-    PushJudged { number: usize, offset_after: f64, direction_after: f64, angular_error: f64 },
+    PushJudged {
+        number: usize,
+        offset_after: f64,
+        direction_after: f64,
+        angular_error: f64,
+    },
     Adaptation(AdaptationEvent),
     /// Live friction estimate from a judged push (thesis eq. 6.12-6.15).
     FrictionEstimated(FrictionRecord),
-    SpindleSpeed { speed: f64 },
-    Centred { offset: f64, direction: f64 },
+    SpindleSpeed {
+        speed: f64,
+    },
+    Centred {
+        offset: f64,
+        direction: f64,
+    },
     Fault(Fault),
 }
 

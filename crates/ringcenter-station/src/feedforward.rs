@@ -64,7 +64,6 @@ pub fn record(log: &EventLog, roller_radius: f64, radius_bias: f64, options: &Op
     let analysis = analyse(&angles, &radii, &Options { roller, ..options.clone() })?;
     let raw = analyse(&angles, &radii, &Options { roller, filter: None, ..options.clone() })?;
     let c = raw.lsc.circle.centre;
-    let mmc_about_centre =
-        raw.angles.iter().zip(&raw.radii).map(|(a, r)| (r * a.cos() - c[0]).hypot(r * a.sin() - c[1])).fold(f64::NEG_INFINITY, f64::max);
+    let mmc_about_centre = raw.angles.iter().zip(&raw.radii).map(|(a, r)| (r * a.cos() - c[0]).hypot(r * a.sin() - c[1])).fold(f64::NEG_INFINITY, f64::max);
     Ok(Some(Feedforward { analysis, mmc_about_centre }))
 }

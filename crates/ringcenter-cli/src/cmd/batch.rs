@@ -66,11 +66,7 @@ pub fn run(a: BatchArgs) -> Outcome {
         let _ = rayon::ThreadPoolBuilder::new().num_threads(j).build_global();
     }
     let total = (a.cycles * parts.len()) as u64;
-    let bar = if a.json || !std::io::IsTerminal::is_terminal(&std::io::stderr()) {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new(total)
-    };
+    let bar = if a.json || !std::io::IsTerminal::is_terminal(&std::io::stderr()) { ProgressBar::hidden() } else { ProgressBar::new(total) };
     bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} cycles, {elapsed} elapsed, {eta} left").unwrap_or(ProgressStyle::default_bar()));
     let spec = BatchSpec { station, parts, cycles: a.cycles, seed: a.seed, offset_min: lo * 1e-3, offset_max: hi * 1e-3 };
     let wall = std::time::Instant::now();

@@ -60,10 +60,7 @@ enum Layout {
 
 fn read_points(path: &PathBuf) -> anyhow::Result<(Layout, Vec<(usize, [f64; 2])>)> {
     let name = path.display();
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_path(path)
-        .map_err(|e| bad_input(format!("{name}: cannot read: {e}")))?;
+    let mut reader = csv::ReaderBuilder::new().trim(csv::Trim::All).from_path(path).map_err(|e| bad_input(format!("{name}: cannot read: {e}")))?;
     let header: Vec<String> = reader.headers().map_err(|e| bad_input(format!("{name} line 1: {e}")))?.iter().map(str::to_string).collect();
     let layout = match header.iter().map(String::as_str).collect::<Vec<_>>().as_slice() {
         ["angle_deg", "radius_mm"] => Layout::Polar,
@@ -175,13 +172,16 @@ pub fn run(args: FitArgs) -> Outcome {
         println!("{out}");
     } else {
         for (k, v) in out.as_object().expect("object") {
-            println!("{k}: {}", match v {
-                Value::Number(n) if n.is_u64() => n.to_string(),
-                Value::Number(n) => format!("{:.4}", n.as_f64().unwrap_or(f64::NAN)),
-                Value::Null => "none".into(),
-                Value::String(s) => s.clone(),
-                other => other.to_string(),
-            });
+            println!(
+                "{k}: {}",
+                match v {
+                    Value::Number(n) if n.is_u64() => n.to_string(),
+                    Value::Number(n) => format!("{:.4}", n.as_f64().unwrap_or(f64::NAN)),
+                    Value::Null => "none".into(),
+                    Value::String(s) => s.clone(),
+                    other => other.to_string(),
+                }
+            );
         }
     }
     Ok(0)

@@ -149,10 +149,7 @@ pub fn run(a: PointingArgs) -> Outcome {
 }
 
 fn run_all(params: &BallScrewParams, c: &Controller, steps: &[f64], duration: f64, seed: u64) -> anyhow::Result<Vec<StepRun>> {
-    steps
-        .iter()
-        .map(|&s| run_step(params, c, s, duration, seed, None).map_err(|e| bad_input(e.to_string())))
-        .collect()
+    steps.iter().map(|&s| run_step(params, c, s, duration, seed, None).map_err(|e| bad_input(e.to_string()))).collect()
 }
 
 fn write_csv(path: &str, runs: &[StepRun]) -> anyhow::Result<()> {
@@ -193,14 +190,7 @@ fn metrics_rows(runs: &[StepRun]) -> Vec<Vec<String>> {
         .collect()
 }
 
-fn write_report(
-    path: &str,
-    params: &BallScrewParams,
-    ppr: &[StepRun],
-    pid: &[StepRun],
-    gains: (f64, f64, f64),
-    seed: u64,
-) -> anyhow::Result<()> {
+fn write_report(path: &str, params: &BallScrewParams, ppr: &[StepRun], pid: &[StepRun], gains: (f64, f64, f64), seed: u64) -> anyhow::Result<()> {
     let mut page = Page::new("Pointing under stick-slip: PPR against PID")
         .text("Step responses of the PPR paper's ball-screw table (Table 1) in the digital twin, as the paper's Fig 14 (responses) and Fig 15 (control efforts) show them for the real table. Error is target minus true position.")
         .kv(&[
@@ -227,8 +217,7 @@ fn write_report(
     for (name, runs) in [("PPR", ppr), ("PID", pid)] {
         let mut plot = Plot::new(&format!("{name}: error (um), clipped to +-10 um"), "time (s)", "error (um)");
         for r in runs {
-            let pts: Vec<(f64, f64)> =
-                r.samples.iter().map(|s| (s.time, ((s.target - s.position) * 1e6).clamp(-10.0, 10.0))).collect();
+            let pts: Vec<(f64, f64)> = r.samples.iter().map(|s| (s.time, ((s.target - s.position) * 1e6).clamp(-10.0, 10.0))).collect();
             plot = plot.line(&format!("{:+.2} mm", r.metrics.step * 1e3), &pts);
         }
         page = page.svg(plot.to_svg());

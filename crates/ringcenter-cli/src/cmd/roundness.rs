@@ -112,10 +112,7 @@ fn options(a: &RoundnessArgs) -> Result<Options, anyhow::Error> {
 /// Reads `angle_deg,radius_mm`; returns the values and each row's line number.
 fn read_csv(path: &Path) -> Result<(Vec<f64>, Vec<f64>, Vec<u64>), anyhow::Error> {
     let name = path.display();
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_path(path)
-        .map_err(|e| bad_input(format!("{name}: {e}")))?;
+    let mut reader = csv::ReaderBuilder::new().trim(csv::Trim::All).from_path(path).map_err(|e| bad_input(format!("{name}: {e}")))?;
     let headers = reader.headers().map_err(|e| bad_input(format!("{name}: {e}")))?.clone();
     if headers.len() != 2 || &headers[0] != "angle_deg" || &headers[1] != "radius_mm" {
         return Err(bad_input(format!("{name} line 1: header must be `angle_deg,radius_mm`, found `{}`", headers.iter().collect::<Vec<_>>().join(","))));
@@ -179,11 +176,8 @@ fn filter_json(a: &Analysis) -> Value {
 
 /// The `--json` record (also what the centering cycle's feed-forward record carries).
 pub fn to_json(a: &Analysis) -> Value {
-    let harmonics: Vec<Value> = a
-        .harmonics
-        .iter()
-        .map(|h| json!({ "upr": h.upr, "amplitude_um": h.amplitude * 1e6, "phase_deg": h.phase.to_degrees() }))
-        .collect();
+    let harmonics: Vec<Value> =
+        a.harmonics.iter().map(|h| json!({ "upr": h.upr, "amplitude_um": h.amplitude * 1e6, "phase_deg": h.phase.to_degrees() })).collect();
     let runout = a.runout.as_ref().map(|r| {
         json!({
             "expected_upr": r.expected_upr,
@@ -269,8 +263,7 @@ pub fn figures(a: &Analysis) -> (String, Vec<Vec<String>>, String) {
     if let Some(&first) = profile.first() {
         profile.push((first.0 + 2.0 * std::f64::consts::PI, first.1));
     }
-    let mut polar = Polar::new(&format!("Profile about the LSC centre, {base:.3} um base circle + deviation (um)"))
-        .line("profile", &profile);
+    let mut polar = Polar::new(&format!("Profile about the LSC centre, {base:.3} um base circle + deviation (um)")).line("profile", &profile);
     for (name, e) in references(a) {
         let d = [e.circle.centre[0] - c[0], e.circle.centre[1] - c[1]];
         let ring = |radius: f64| -> Vec<(f64, f64)> {
@@ -311,11 +304,8 @@ pub fn figures(a: &Analysis) -> (String, Vec<Vec<String>>, String) {
 /// The roundness sheet: the chart, parameters, spectrum.
 fn sheet(file: &Path, a: &Analysis) -> String {
     let (polar, rows, spectrum) = figures(a);
-    let harmonics: Vec<Vec<String>> = a
-        .harmonics
-        .iter()
-        .map(|h| vec![h.upr.to_string(), format!("{:.4}", h.amplitude * 1e6), format!("{:.1}", h.phase.to_degrees())])
-        .collect();
+    let harmonics: Vec<Vec<String>> =
+        a.harmonics.iter().map(|h| vec![h.upr.to_string(), format!("{:.4}", h.amplitude * 1e6), format!("{:.1}", h.phase.to_degrees())]).collect();
     let mut kv = vec![
         ("file", file.display().to_string()),
         ("points", a.points.to_string()),
@@ -324,10 +314,7 @@ fn sheet(file: &Path, a: &Analysis) -> String {
         ("MMC radius", format!("{:.6} mm", a.mmc_radius * 1e3)),
     ];
     if let Some(r) = &a.runout {
-        kv.push((
-            "roller runout removed",
-            format!("{:.3} um at {:.3} UPR (spectrum peak {:.2} UPR)", r.amplitude * 1e6, r.expected_upr, r.peak_upr),
-        ));
+        kv.push(("roller runout removed", format!("{:.3} um at {:.3} UPR (spectrum peak {:.2} UPR)", r.amplitude * 1e6, r.expected_upr, r.peak_upr)));
     }
     Page::new("Roundness")
         .heading("Roundness (ISO 12181)")

@@ -222,7 +222,13 @@ fn print_human(spec: &RunSpec, out: &RunOutcome) {
         let f = |k: &str| r[k].as_f64().unwrap_or(f64::NAN);
         println!(
             " {:4}  {:6.2}  {:18.1}  {:9.1}  {:17.3}  {:17.0}  {:17.1}",
-            r["push"], f("t_s"), f("offset_before_um"), f("direction_before_deg"), f("planned_distance_mm"), f("velocity_mm_per_min"), f("offset_after_um")
+            r["push"],
+            f("t_s"),
+            f("offset_before_um"),
+            f("direction_before_deg"),
+            f("planned_distance_mm"),
+            f("velocity_mm_per_min"),
+            f("offset_after_um")
         );
     }
     let res = &out.result;

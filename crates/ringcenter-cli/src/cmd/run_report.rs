@@ -43,17 +43,13 @@ pub fn render(spec: &RunSpec, out: &RunOutcome) -> String {
 
     // Fig 5.22: the model centre before every push and at the end, log radius in um.
     let log = pushes_log(out);
-    let mut est: Vec<(f64, f64)> = log
-        .iter()
-        .filter_map(|r| Some((r["direction_before_deg"].as_f64()?.to_radians(), r["offset_before_um"].as_f64()?)))
-        .collect();
+    let mut est: Vec<(f64, f64)> =
+        log.iter().filter_map(|r| Some((r["direction_before_deg"].as_f64()?.to_radians(), r["offset_before_um"].as_f64()?))).collect();
     if let (Some(d), Some(phi)) = (res.final_offset_estimated, res.final_direction_estimated) {
         est.push((phi, d * 1e6));
     }
-    let truth: Vec<(f64, f64)> = std::iter::once(out.initial.part_centre)
-        .chain(out.pushes.iter().map(|p| p.after))
-        .map(|c| (c[1].atan2(c[0]), c[0].hypot(c[1]) * 1e6))
-        .collect();
+    let truth: Vec<(f64, f64)> =
+        std::iter::once(out.initial.part_centre).chain(out.pushes.iter().map(|p| p.after)).map(|c| (c[1].atan2(c[0]), c[0].hypot(c[1]) * 1e6)).collect();
     let r_max = est.iter().chain(truth.iter()).map(|p| p.1).fold(10.0f64, f64::max);
     page = page.heading("Offset push by push (log radius, um)").svg(
         Polar::new("Part centre in the table frame")
@@ -66,8 +62,7 @@ pub fn render(spec: &RunSpec, out: &RunOutcome) -> String {
 
     // Offset against push number.
     let before: Vec<(f64, f64)> = log.iter().filter_map(|r| Some((r["push"].as_f64()?, r["offset_before_um"].as_f64()?))).collect();
-    let after_true: Vec<(f64, f64)> =
-        log.iter().filter_map(|r| Some((r["push"].as_f64()?, r["offset_after_true_um"].as_f64()?.max(0.01)))).collect();
+    let after_true: Vec<(f64, f64)> = log.iter().filter_map(|r| Some((r["push"].as_f64()?, r["offset_after_true_um"].as_f64()?.max(0.01)))).collect();
     page = page.heading("Offset against push number").svg(
         Plot::new("Offset before each push (model) and after it (truth)", "push", "offset, um")
             .log_y()
@@ -93,13 +88,11 @@ pub fn render(spec: &RunSpec, out: &RunOutcome) -> String {
                 _ => None,
             })
             .collect();
-        let fit: Vec<(f64, f64)> = raw
-            .iter()
-            .map(|(th, _)| (*th, (surface_on_line(m.offset, m.radius, m.direction - th.to_radians()) - m.radius) * 1e6))
-            .collect();
-        page = page.heading("Last revolution: raw data and fitted model").svg(
-            Plot::new("Probe radius minus the model radius", "table angle, deg", "r - R, um").line("measured", &raw).line("model", &fit).to_svg(),
-        );
+        let fit: Vec<(f64, f64)> =
+            raw.iter().map(|(th, _)| (*th, (surface_on_line(m.offset, m.radius, m.direction - th.to_radians()) - m.radius) * 1e6)).collect();
+        page = page
+            .heading("Last revolution: raw data and fitted model")
+            .svg(Plot::new("Probe radius minus the model radius", "table angle, deg", "r - R, um").line("measured", &raw).line("model", &fit).to_svg());
         page = page.text(&format!(
             "Last model: offset {:.2} um at {:.1} deg, radius {:.4} mm, residual RMS {:.2} um, {} points over {:.0} deg.",
             m.offset * 1e6,
@@ -128,10 +121,9 @@ pub fn render(spec: &RunSpec, out: &RunOutcome) -> String {
             ]
         })
         .collect();
-    page = page.heading("Pushes").table(
-        &["push", "t s", "offset before um", "dir deg", "distance mm", "v mm/min", "after um (model)", "after um (true)", "angular error deg"],
-        rows,
-    );
+    page = page
+        .heading("Pushes")
+        .table(&["push", "t s", "offset before um", "dir deg", "distance mm", "v mm/min", "after um (model)", "after um (true)", "angular error deg"], rows);
     page.render()
 }
 
@@ -139,7 +131,8 @@ pub fn render(spec: &RunSpec, out: &RunOutcome) -> String {
 /// (thesis Fig 6.13) and its spectrum (Fig 6.14).
 fn feedforward_section(page: Page, spec: &RunSpec, out: &RunOutcome) -> Page {
     let roller = spec.station.probe.roller_radius_mm * 1e-3;
-    let Ok(Some(f)) = ringcenter_station::feedforward::record(&out.log, roller, super::run::radius_bias(spec), &ringcenter_core::roundness::Options::default()) else {
+    let Ok(Some(f)) = ringcenter_station::feedforward::record(&out.log, roller, super::run::radius_bias(spec), &ringcenter_core::roundness::Options::default())
+    else {
         return page.heading("Feed-forward record").text("No full final revolution: no record.");
     };
     let a = &f.analysis;

@@ -85,10 +85,7 @@ fn push(a: PushArgs) -> Outcome {
     }
     let reach = part.outer_diameter_mm / 2.0 - station.slide.min_position_mm;
     if a.distance_mm > reach {
-        return Err(bad_input(format!(
-            "--distance-mm {} would drive the slide past its travel (at most {reach:.1} mm for this part)",
-            a.distance_mm
-        )));
+        return Err(bad_input(format!("--distance-mm {} would drive the slide past its travel (at most {reach:.1} mm for this part)", a.distance_mm)));
     }
     if a.no_presliding {
         station.table.friction_model = FrictionModel::StickSlip;
@@ -163,11 +160,8 @@ fn shaped_push(
     let fs = 1.0 / period;
     let (lo, hi) = if band.trim() == "auto" {
         let cfg = ringcenter_station::CycleConfig::new(station, part);
-        let table = ringcenter_core::planning::reaction::ReactionTable::build(
-            &cfg.reaction,
-            &ringcenter_core::planning::reaction::TableConfig::DEFAULT,
-        )
-        .map_err(|e| bad_input(format!("--bandstop-hz auto: the planner's model of {} failed: {e}", part.name)))?;
+        let table = ringcenter_core::planning::reaction::ReactionTable::build(&cfg.reaction, &ringcenter_core::planning::reaction::TableConfig::DEFAULT)
+            .map_err(|e| bad_input(format!("--bandstop-hz auto: the planner's model of {} failed: {e}", part.name)))?;
         let Some(f) = table.resonance() else {
             return Err(bad_input(format!(
                 "--bandstop-hz auto: the planner predicts no stiction resonance for {} (it never loses contact): nothing to shape; give LOW,HIGH",

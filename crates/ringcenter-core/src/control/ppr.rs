@@ -45,14 +45,8 @@ pub struct PprParams {
 
 impl PprParams {
     /// The paper's Table 2.
-    pub const PAPER: PprParams = PprParams {
-        kp: 1000.0,
-        motion_threshold: 0.05e-3,
-        pulse_limit: 3e-6,
-        target_half_width: 0.5e-6,
-        pulse_level: 0.1,
-        ramp_slope: 1e-3,
-    };
+    pub const PAPER: PprParams =
+        PprParams { kp: 1000.0, motion_threshold: 0.05e-3, pulse_limit: 3e-6, target_half_width: 0.5e-6, pulse_level: 0.1, ramp_slope: 1e-3 };
 
     pub fn validate(&self) -> Result<(), ControlError> {
         check_non_negative("kp", self.kp)?;
@@ -145,7 +139,13 @@ impl PointingLaw for Ppr {
         };
         self.previous = Some(measured);
         let e = target - measured;
-        let sign = if e > 0.0 { 1.0 } else if e < 0.0 { -1.0 } else { 0.0 };
+        let sign = if e > 0.0 {
+            1.0
+        } else if e < 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
         let proportional = p.kp * e;
         self.region = if self.velocity.abs() > p.motion_threshold {
             Region::Moving

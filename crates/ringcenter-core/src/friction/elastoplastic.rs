@@ -84,10 +84,7 @@ impl ElastoPlastic {
         if !(self.damping.is_finite() && self.damping >= 0.0) {
             return Err(FrictionError::NotPositive { name: "damping", value: self.damping });
         }
-        for (side, s, c) in [
-            ("forward", self.static_level.forward, self.coulomb.forward),
-            ("backward", self.static_level.backward, self.coulomb.backward),
-        ] {
+        for (side, s, c) in [("forward", self.static_level.forward, self.coulomb.forward), ("backward", self.static_level.backward, self.coulomb.backward)] {
             if !(s.is_finite() && s >= c) {
                 return Err(FrictionError::StaticBelowCoulomb { side, static_level: s, coulomb: c });
             }

@@ -22,14 +22,8 @@ pub struct LuGre {
 
 impl LuGre {
     /// The published parameter set (Canudas de Wit et al. 1995, Table I), unit mass.
-    pub const REFERENCE: LuGre = LuGre {
-        stiffness: 1e5,
-        damping: 316.227_766_016_837_9,
-        viscous: 0.4,
-        coulomb: 1.0,
-        static_level: 1.5,
-        stribeck_velocity: 1e-3,
-    };
+    pub const REFERENCE: LuGre =
+        LuGre { stiffness: 1e5, damping: 316.227_766_016_837_9, viscous: 0.4, coulomb: 1.0, static_level: 1.5, stribeck_velocity: 1e-3 };
 
     /// Stribeck curve g(v) = F_c + (F_s - F_c) exp(-(v / v_s)^2).
     pub fn stribeck(&self, v: f64) -> f64 {

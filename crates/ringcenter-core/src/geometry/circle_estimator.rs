@@ -130,7 +130,16 @@ impl Estimator for CircleEstimator {
         let (c, m, n_eff) = self.circle().map_err(not_ready)?;
         let cov = m.centre_covariance(&c, n_eff);
         let (d, phi, d_std, phi_std) = polar_with_uncertainty(c.cx, c.cy, cov);
-        Ok(Estimate { offset: d, direction: phi, radius: c.r, offset_std: d_std, direction_std: phi_std, residual_rms: c.rms, points: self.n, span: self.span.span() })
+        Ok(Estimate {
+            offset: d,
+            direction: phi,
+            radius: c.r,
+            offset_std: d_std,
+            direction_std: phi_std,
+            residual_rms: c.rms,
+            points: self.n,
+            span: self.span.span(),
+        })
     }
 
     fn reset(&mut self) {

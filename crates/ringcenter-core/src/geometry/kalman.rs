@@ -24,7 +24,18 @@ pub struct KalmanEstimator {
 
 impl KalmanEstimator {
     pub fn new(config: &EstimatorConfig) -> KalmanEstimator {
-        let mut k = KalmanEstimator { x: 0.0, p: 0.0, q: config.kalman_q, r: config.kalman_r, max: (0.0, 0.0), min: 0.0, sum_sq: 0.0, n: 0, span: SpanTracker::default(), config: config.clone() };
+        let mut k = KalmanEstimator {
+            x: 0.0,
+            p: 0.0,
+            q: config.kalman_q,
+            r: config.kalman_r,
+            max: (0.0, 0.0),
+            min: 0.0,
+            sum_sq: 0.0,
+            n: 0,
+            span: SpanTracker::default(),
+            config: config.clone(),
+        };
         k.reset();
         k
     }

@@ -64,12 +64,7 @@ impl Robust {
 
     /// IRLS: fit unweighted, then refit with weights from the residuals of the last fit
     /// scaled by 1.4826 MAD, until the weights settle. Returns the fit and its weights.
-    pub fn irls<M, E>(
-        &self,
-        n: usize,
-        mut fit: impl FnMut(Option<&[f64]>) -> Result<M, E>,
-        residual: impl Fn(&M, usize) -> f64,
-    ) -> Result<(M, Vec<f64>), E> {
+    pub fn irls<M, E>(&self, n: usize, mut fit: impl FnMut(Option<&[f64]>) -> Result<M, E>, residual: impl Fn(&M, usize) -> f64) -> Result<(M, Vec<f64>), E> {
         let mut model = fit(None)?;
         let mut weights = vec![1.0; n];
         let mut scratch = vec![0.0; n];

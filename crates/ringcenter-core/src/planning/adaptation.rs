@@ -44,8 +44,17 @@ pub struct AdaptationConfig {
 }
 
 impl AdaptationConfig {
-    pub const THESIS: AdaptationConfig =
-        AdaptationConfig { miss_fraction: 0.05, gain: 1.0, max_abs: 2e-3, external_move: 50e-6, learn_below: f64::INFINITY, max_step_fraction: f64::INFINITY, response_gain: 0.0, response_min: 0.5, response_max: 2.0 };
+    pub const THESIS: AdaptationConfig = AdaptationConfig {
+        miss_fraction: 0.05,
+        gain: 1.0,
+        max_abs: 2e-3,
+        external_move: 50e-6,
+        learn_below: f64::INFINITY,
+        max_step_fraction: f64::INFINITY,
+        response_gain: 0.0,
+        response_min: 0.5,
+        response_max: 2.0,
+    };
 }
 
 /// A model centre in the table frame, polar as the thesis writes it.

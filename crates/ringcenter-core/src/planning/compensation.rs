@@ -54,12 +54,7 @@ pub struct Compensated {
 }
 
 /// Compensate a push of `wanted_move` (m) planned at `velocity` (m/s, the energy balance's).
-pub fn compensate(
-    table: &ReactionTable,
-    wanted_move: f64,
-    velocity: f64,
-    config: &CompensationConfig,
-) -> Result<Compensated, PlanningError> {
+pub fn compensate(table: &ReactionTable, wanted_move: f64, velocity: f64, config: &CompensationConfig) -> Result<Compensated, PlanningError> {
     let d = non_negative("wanted_move", wanted_move)?;
     let mut v = positive("velocity", velocity)?;
     let mut velocity_limited = false;
@@ -101,13 +96,7 @@ pub fn landing_position(params: &ReactionParams, velocity: f64, travel: f64, dec
 /// `wanted_move`, simulating the whole finite push (impact, push, the slide's deceleration and
 /// the free slide after it, with the probe's bias force) instead of reading a constant-velocity
 /// table. `decel` is the slide's deceleration at the end of the push.
-pub fn landing(
-    params: &ReactionParams,
-    wanted_move: f64,
-    velocity: f64,
-    decel: f64,
-    config: &CompensationConfig,
-) -> Result<Compensated, PlanningError> {
+pub fn landing(params: &ReactionParams, wanted_move: f64, velocity: f64, decel: f64, config: &CompensationConfig) -> Result<Compensated, PlanningError> {
     let d = non_negative("wanted_move", wanted_move)?;
     let mut v = positive("velocity", velocity)?;
     let decel = positive("decel", decel)?;
@@ -174,11 +163,5 @@ pub fn landing(
         }
     }
     let landed = landing_position(params, v, travel, decel)?;
-    Ok(Compensated {
-        velocity: v,
-        predicted_free_slide: (landed - travel).max(0.0),
-        shortening: (d - travel).max(0.0),
-        velocity_limited,
-        shortening_limited,
-    })
+    Ok(Compensated { velocity: v, predicted_free_slide: (landed - travel).max(0.0), shortening: (d - travel).max(0.0), velocity_limited, shortening_limited })
 }

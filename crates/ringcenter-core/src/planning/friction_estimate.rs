@@ -143,12 +143,7 @@ impl FrictionEstimator {
     /// Sweep `nominal` over the static friction values `mu_grid` (mu_k / mu_s kept) at the
     /// velocities `velocities` (m/s), each simulated as a constant-velocity push for
     /// `config.duration(v)`.
-    pub fn build(
-        nominal: &ReactionParams,
-        mu_grid: &[f64],
-        velocities: &[f64],
-        config: &TableConfig,
-    ) -> Result<FrictionEstimator, PlanningError> {
+    pub fn build(nominal: &ReactionParams, mu_grid: &[f64], velocities: &[f64], config: &TableConfig) -> Result<FrictionEstimator, PlanningError> {
         nominal.validate()?;
         if mu_grid.len() < 3 {
             return Err(PlanningError::Table("the mu sweep needs at least 3 values"));
@@ -178,16 +173,7 @@ impl FrictionEstimator {
             let (c0, c1, force_rms) = lsq_line(mu_grid, &force);
             let (q, slide_rms) = lsq_quadratic(mu_grid, &slide);
             let range = |y: &[f64]| y.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - y.iter().cloned().fold(f64::INFINITY, f64::min);
-            fits.push(VelocityFit {
-                velocity: v,
-                c0,
-                c1,
-                q,
-                force_range: range(&force),
-                slide_range: range(&slide),
-                force_rms,
-                slide_rms,
-            });
+            fits.push(VelocityFit { velocity: v, c0, c1, q, force_range: range(&force), slide_range: range(&slide), force_rms, slide_rms });
         }
         let mu_min = mu_grid.iter().cloned().fold(f64::INFINITY, f64::min);
         let mu_max = mu_grid.iter().cloned().fold(f64::NEG_INFINITY, f64::max);

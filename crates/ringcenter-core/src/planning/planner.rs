@@ -128,7 +128,17 @@ mod tests {
     }
 
     fn input(d: f64) -> PlanInput {
-        PlanInput { offset: d, direction: 0.5, radius: 0.0895, gap: 3e-3, theta_rate: 2.0, start_velocity: 0.0, adaptation: 0.0, fixed_velocity: None, response: 1.0 }
+        PlanInput {
+            offset: d,
+            direction: 0.5,
+            radius: 0.0895,
+            gap: 3e-3,
+            theta_rate: 2.0,
+            start_velocity: 0.0,
+            adaptation: 0.0,
+            fixed_velocity: None,
+            response: 1.0,
+        }
     }
 
     #[test]

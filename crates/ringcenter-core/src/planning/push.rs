@@ -39,8 +39,7 @@ pub struct MoveParams {
 }
 
 impl MoveParams {
-    pub const THESIS: MoveParams =
-        MoveParams { rapid_velocity: 5.0 / 60.0, accel: 2.56, pause: 0.05, safety_gap: 500e-6, aim_fraction: 0.0 };
+    pub const THESIS: MoveParams = MoveParams { rapid_velocity: 5.0 / 60.0, accel: 2.56, pause: 0.05, safety_gap: 500e-6, aim_fraction: 0.0 };
 
     fn validate(&self) -> Result<(), PlanningError> {
         positive("rapid_velocity", self.rapid_velocity)?;
@@ -182,9 +181,8 @@ pub fn closing_profile(plan: &PushPlan, offset: f64, radius: f64, theta_rate: f6
     }
     // Up to the pusher's last moving sample (a shaped stream may dip below zero on the way).
     let end = speeds.iter().rposition(|&v| v != 0.0).map_or(first, |k| (k + 1).max(first));
-    let mut out: Vec<f64> = (first..end)
-        .map(|k| speeds[k] + table_approach(offset, radius, theta_rate, plan.lead_angle - theta_rate * (fine_start + k as f64 * period)))
-        .collect();
+    let mut out: Vec<f64> =
+        (first..end).map(|k| speeds[k] + table_approach(offset, radius, theta_rate, plan.lead_angle - theta_rate * (fine_start + k as f64 * period))).collect();
     out.push(0.0);
     out
 }

@@ -108,10 +108,7 @@ pub fn turning_table_slide(p: &ReactionParams, slide_1d: f64, o: &PushObservatio
     // Push along -x toward the axis; the part leaves the pusher at x = offset - travel.
     let acc = |r: [f64; 2], v: [f64; 2]| -> [f64; 2] {
         let sp = (v[0] * v[0] + v[1] * v[1]).sqrt().max(1e-12);
-        [
-            2.0 * w * v[1] + w * w * r[0] - (fk * v[0] / sp + kv * v[0] + bias) / m,
-            -2.0 * w * v[0] + w * w * r[1] - (fk * v[1] / sp + kv * v[1]) / m,
-        ]
+        [2.0 * w * v[1] + w * w * r[0] - (fk * v[0] / sp + kv * v[0] + bias) / m, -2.0 * w * v[0] + w * w * r[1] - (fk * v[1] / sp + kv * v[1]) / m]
     };
     let start = [o.offset - o.travel, 0.0];
     let (mut r, mut v) = (start, [-u0, 0.0]);
@@ -292,7 +289,16 @@ mod tests {
     fn recovers_the_models_own_friction() {
         let nominal = ReactionParams { bias_force: 0.6, ..ReactionParams::thesis(18.9) };
         for true_mu in [0.09, 0.15, 0.21] {
-            let o = PushObservation { velocity: 3000.0 / 60e3, travel: 2e-3, decel: 2.0, peak_force: None, free_slide: None, table_rate: 0.0, offset: 10e-3, profile: None };
+            let o = PushObservation {
+                velocity: 3000.0 / 60e3,
+                travel: 2e-3,
+                decel: 2.0,
+                peak_force: None,
+                free_slide: None,
+                table_rate: 0.0,
+                offset: 10e-3,
+                profile: None,
+            };
             let (f, d) = model(&nominal, true_mu, &o).unwrap();
             let e = estimate_push(&nominal, &PushObservation { peak_force: Some(f), free_slide: Some(d), ..o.clone() }).unwrap().unwrap();
             assert!((e.mu_static - true_mu).abs() < 0.05 * true_mu, "mu {true_mu}: {e:?}");
@@ -306,7 +312,16 @@ mod tests {
     #[test]
     fn a_closing_profile_is_the_path_the_model_follows() {
         let nominal = ReactionParams { bias_force: 0.6, ..ReactionParams::thesis(18.9) };
-        let o = PushObservation { velocity: 3000.0 / 60e3, travel: 2e-3, decel: 2.0, peak_force: None, free_slide: None, table_rate: 0.0, offset: 10e-3, profile: None };
+        let o = PushObservation {
+            velocity: 3000.0 / 60e3,
+            travel: 2e-3,
+            decel: 2.0,
+            peak_force: None,
+            free_slide: None,
+            table_rate: 0.0,
+            offset: 10e-3,
+            profile: None,
+        };
         let path = FinitePush { velocity: o.velocity, travel: o.travel, decel: o.decel };
         let period = 1e-4;
         let n = (path.end_time() / period).ceil() as usize;
@@ -359,7 +374,8 @@ mod tests {
     #[test]
     fn turning_table_flight() {
         let p = ReactionParams { bias_force: 0.686, ..ReactionParams::thesis(18.9) };
-        let o = PushObservation { velocity: 0.05, travel: 5e-3, decel: 2.56, peak_force: None, free_slide: None, table_rate: 1e-6, offset: 5e-3, profile: None };
+        let o =
+            PushObservation { velocity: 0.05, travel: 5e-3, decel: 2.56, peak_force: None, free_slide: None, table_rate: 1e-6, offset: 5e-3, profile: None };
         let d = turning_table_slide(&p, 2e-3, &o);
         assert!((d - 2e-3).abs() < 2e-6, "{d}");
         assert_eq!(turning_table_slide(&p, 2e-3, &PushObservation { table_rate: 0.0, ..o.clone() }), 2e-3);

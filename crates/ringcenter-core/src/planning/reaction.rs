@@ -602,8 +602,7 @@ pub struct TableConfig {
 
 impl TableConfig {
     /// 50 to 5000 mm/min, 2 mm of travel in 0.3 ..= 1.5 s.
-    pub const DEFAULT: TableConfig =
-        TableConfig { travel: 2e-3, min_time: 0.3, max_time: 1.5, v_min: 50.0 / 60e3, v_max: 5000.0 / 60e3, points: 40 };
+    pub const DEFAULT: TableConfig = TableConfig { travel: 2e-3, min_time: 0.3, max_time: 1.5, v_min: 50.0 / 60e3, v_max: 5000.0 / 60e3, points: 40 };
 
     pub fn duration(&self, v: f64) -> f64 {
         (self.travel / v).clamp(self.min_time, self.max_time)
@@ -694,10 +693,8 @@ impl ReactionTable {
     /// stiction resonance to shape around (nearly independent of velocity, thesis Fig 5.34).
     /// None when the part never loses contact (light parts: nothing to shape).
     pub fn resonance(&self) -> Option<f64> {
-        let mut f: Vec<f64> = (0..self.velocity.len())
-            .filter(|&i| self.contact_losses[i] > 0 && self.force_frequency[i].is_finite())
-            .map(|i| self.force_frequency[i])
-            .collect();
+        let mut f: Vec<f64> =
+            (0..self.velocity.len()).filter(|&i| self.contact_losses[i] > 0 && self.force_frequency[i].is_finite()).map(|i| self.force_frequency[i]).collect();
         if f.is_empty() {
             return None;
         }

@@ -75,8 +75,7 @@ impl SpindleRule {
         if safe < self.min_speed {
             return Err(PlanningError::SpindleTooSlow { limit: safe, offset: d, min_speed: self.min_speed });
         }
-        let (speed, bound) =
-            if safe >= self.max_speed { (self.max_speed, SpeedBound::Station) } else { (safe, SpeedBound::Centrifugal) };
+        let (speed, bound) = if safe >= self.max_speed { (self.max_speed, SpeedBound::Station) } else { (safe, SpeedBound::Centrifugal) };
         Ok(SpindleChoice { speed, centrifugal_limit: nominal, safe_limit: safe, bound })
     }
 

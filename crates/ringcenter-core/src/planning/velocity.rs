@@ -99,13 +99,7 @@ mod tests {
     use super::*;
 
     fn thesis(m: f64, slide: Option<f64>) -> EnergyBalance {
-        EnergyBalance {
-            restitution: 0.85,
-            mu_kinetic: 0.75 * 0.15,
-            part_mass: m,
-            slide_mass: slide,
-            max_velocity: EnergyBalance::THESIS_MAX_VELOCITY,
-        }
+        EnergyBalance { restitution: 0.85, mu_kinetic: 0.75 * 0.15, part_mass: m, slide_mass: slide, max_velocity: EnergyBalance::THESIS_MAX_VELOCITY }
     }
 
     #[test]

@@ -30,11 +30,7 @@ impl Default for Options {
     /// The ISO 12181 default for roundness: a 50 UPR Gaussian; no runout removal; ten
     /// harmonics (as thesis Table 6.5 lists).
     fn default() -> Self {
-        Options {
-            filter: Some(Filter { kind: super::filter::FilterKind::Gaussian, cutoff_upr: 50.0, low_cutoff_upr: None }),
-            roller: None,
-            harmonics: 10,
-        }
+        Options { filter: Some(Filter { kind: super::filter::FilterKind::Gaussian, cutoff_upr: 50.0, low_cutoff_upr: None }), roller: None, harmonics: 10 }
     }
 }
 

@@ -79,9 +79,7 @@ pub fn least_squares(points: &[[f64; 2]]) -> Result<ReferenceCircle, RoundnessEr
         FitError::NonFinite { index, x, y } => {
             RoundnessError::NonFinite { index, what: if x.is_finite() { "y" } else { "x" }, value: if x.is_finite() { y } else { x } }
         }
-        FitError::BadWeight { .. } | FitError::Degenerate { .. } => {
-            RoundnessError::Degenerate { method, reason: "no circle fits the points" }
-        }
+        FitError::BadWeight { .. } | FitError::Degenerate { .. } => RoundnessError::Degenerate { method, reason: "no circle fits the points" },
         FitError::NoConvergence { iterations, .. } => RoundnessError::NoConvergence { method, iterations },
     })?;
     Ok(ReferenceCircle { centre: [c.cx, c.cy], radius: c.r, contacts: Vec::new() })
@@ -243,17 +241,14 @@ fn finish(points: &[[f64; 2]], c: [f64; 2], kind: Kind, contacts: Vec<Contact>) 
 }
 
 fn contacts_of<const D: usize>(active: &[usize; D], weight: &[f64; D], f: impl Fn(usize) -> Contact) -> Vec<Contact> {
-    let mut cs: Vec<Contact> =
-        (0..D).filter(|&j| active[j] != usize::MAX && weight[j] > 1e-12).map(|j| f(active[j])).collect();
+    let mut cs: Vec<Contact> = (0..D).filter(|&j| active[j] != usize::MAX && weight[j] > 1e-12).map(|j| f(active[j])).collect();
     cs.sort_by_key(|c| c.index);
     cs
 }
 
 fn lp_error(e: LpError, kind: Kind) -> RoundnessError {
     match e {
-        LpError::Infeasible | LpError::Unbounded => {
-            RoundnessError::Degenerate { method: kind.name(), reason: "the points do not surround the centre" }
-        }
+        LpError::Infeasible | LpError::Unbounded => RoundnessError::Degenerate { method: kind.name(), reason: "the points do not surround the centre" },
         LpError::Iterations(iterations) => RoundnessError::NoConvergence { method: kind.name(), iterations },
     }
 }

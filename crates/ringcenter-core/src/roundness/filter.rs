@@ -53,11 +53,7 @@ impl Filter {
         check_cutoff("band low cut-off (UPR)", low_upr)?;
         check_cutoff("band high cut-off (UPR)", high_upr)?;
         if low_upr >= high_upr {
-            return Err(RoundnessError::BadOption {
-                what: "band low cut-off (UPR)",
-                value: low_upr,
-                why: "must be below the high cut-off",
-            });
+            return Err(RoundnessError::BadOption { what: "band low cut-off (UPR)", value: low_upr, why: "must be below the high cut-off" });
         }
         Ok(Filter { kind, cutoff_upr: high_upr, low_cutoff_upr: Some(low_upr) })
     }

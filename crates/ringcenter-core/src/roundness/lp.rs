@@ -33,12 +33,7 @@ pub(crate) enum LpError {
 /// (the optimum of a relaxation that is feasible for the full problem). The circles' optimum
 /// rests on three or four rows among thousands, so the LPs stay tiny and the cost is a few
 /// O(m) violation scans. Falls back to the full LP if a subset leaves the problem unbounded.
-pub(crate) fn solve_by_generation<const D: usize>(
-    rows: &[[f64; D]],
-    rhs: &[f64],
-    c: [f64; D],
-    seed: &mut Vec<usize>,
-) -> Result<LpSolution<D>, LpError> {
+pub(crate) fn solve_by_generation<const D: usize>(rows: &[[f64; D]], rhs: &[f64], c: [f64; D], seed: &mut Vec<usize>) -> Result<LpSolution<D>, LpError> {
     const ADD_PER_ROUND: usize = 16;
     let m = rows.len();
     seed.sort_unstable();
@@ -192,11 +187,7 @@ pub(crate) fn solve<const D: usize>(rows: &[[f64; D]], rhs: &[f64], c: [f64; D])
 
 /// After phase 1, swaps basic artificials (at zero level) for real columns, so phase 2 cannot
 /// lift them off zero.
-fn drive_out_artificials<const D: usize>(
-    basis: &mut [usize; D],
-    m: usize,
-    column: &dyn Fn(usize) -> [f64; D],
-) -> Result<(), LpError> {
+fn drive_out_artificials<const D: usize>(basis: &mut [usize; D], m: usize, column: &dyn Fn(usize) -> [f64; D]) -> Result<(), LpError> {
     for r in 0..D {
         if basis[r] < m {
             continue;

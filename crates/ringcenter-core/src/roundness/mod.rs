@@ -14,11 +14,11 @@ mod profile;
 mod runout;
 mod spectrum;
 
+pub use analyse::{analyse, analyse_profile, Analysis, Evaluation, Options};
 pub use circles::{least_squares, maximum_inscribed, minimum_circumscribed, minimum_zone, radius_range, Contact, ReferenceCircle, Side};
 pub use error::RoundnessError;
-pub use profile::{Profile, Sampling, MAX_GAP, MIN_POINTS};
-pub use parameters::RonParameters;
-pub use spectrum::{analysis_upr, spectrum, Harmonic, Spectrum, NON_UNIFORM_MAX_UPR};
 pub use filter::{Filter, FilterKind};
+pub use parameters::RonParameters;
+pub use profile::{Profile, Sampling, MAX_GAP, MIN_POINTS};
 pub use runout::{remove_runout, RollerTip, Runout};
-pub use analyse::{analyse, analyse_profile, Analysis, Evaluation, Options};
+pub use spectrum::{analysis_upr, spectrum, Harmonic, Spectrum, NON_UNIFORM_MAX_UPR};

@@ -50,11 +50,7 @@ impl Profile {
     pub fn new(angle: &[f64], radius: &[f64]) -> Result<Profile, RoundnessError> {
         let n = angle.len().min(radius.len());
         if angle.len() != radius.len() {
-            return Err(RoundnessError::BadOption {
-                what: "number of radii",
-                value: radius.len() as f64,
-                why: "must equal the number of angles",
-            });
+            return Err(RoundnessError::BadOption { what: "number of radii", value: radius.len() as f64, why: "must equal the number of angles" });
         }
         if n < MIN_POINTS {
             return Err(RoundnessError::TooFewPoints { got: n, need: MIN_POINTS });

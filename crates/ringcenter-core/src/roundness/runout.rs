@@ -66,10 +66,8 @@ pub fn remove_runout(profile: &Profile, tip: &RollerTip) -> Result<(Runout, Vec<
             why: "must lie between 2 UPR and 1 UPR below the sampling's analysis limit",
         });
     }
-    let excluded: Vec<usize> = [rho.floor() as usize, rho.ceil() as usize]
-        .into_iter()
-        .filter(|&n| (n as f64 - rho).abs() < 1.0)
-        .fold(Vec::new(), |mut v, n| {
+    let excluded: Vec<usize> =
+        [rho.floor() as usize, rho.ceil() as usize].into_iter().filter(|&n| (n as f64 - rho).abs() < 1.0).fold(Vec::new(), |mut v, n| {
             if !v.contains(&n) {
                 v.push(n);
             }
@@ -100,9 +98,7 @@ pub fn remove_runout(profile: &Profile, tip: &RollerTip) -> Result<(Runout, Vec<
                     .collect()
             };
             let c = [coeffs(&sc), coeffs(&ss), coeffs(z)];
-            std::array::from_fn(|i| {
-                std::array::from_fn(|j| c[i].iter().zip(&c[j]).map(|(x, y)| 0.5 * n * (x.0 * y.0 + x.1 * y.1)).sum())
-            })
+            std::array::from_fn(|i| std::array::from_fn(|j| c[i].iter().zip(&c[j]).map(|(x, y)| 0.5 * n * (x.0 * y.0 + x.1 * y.1)).sum()))
         }
         Sampling::NonUniform { .. } => {
             let kept: Vec<usize> = (0..=k).filter(|n| !excluded.contains(n)).collect();
@@ -125,12 +121,7 @@ pub fn remove_runout(profile: &Profile, tip: &RollerTip) -> Result<(Runout, Vec<
 
     // Check against the spectrum's peak, size and centring taken out first.
     let s = spectrum(profile)?;
-    let e: Vec<f64> = profile
-        .angles()
-        .iter()
-        .zip(z)
-        .map(|(&t, &r)| r - s.mean - s.a[1] * t.cos() - s.b[1] * t.sin())
-        .collect();
+    let e: Vec<f64> = profile.angles().iter().zip(z).map(|(&t, &r)| r - s.mean - s.a[1] * t.cos() - s.b[1] * t.sin()).collect();
     let mut peak = (rho, f64::NEG_INFINITY);
     for step in -200..=200 {
         let f = rho + 0.01 * step as f64;

@@ -89,9 +89,7 @@ impl BallScrewParams {
             damping: 2.0 * f.presliding_damping_ratio * (k_mean * inertia).sqrt(),
             elastic_fraction: f.elastic_fraction,
         };
-        friction
-            .validate()
-            .map_err(|source| AxisError::Friction { preset: preset.name.clone(), source })?;
+        friction.validate().map_err(|source| AxisError::Friction { preset: preset.name.clone(), source })?;
         let substeps = (1e6 / preset.control.sample_rate_hz / preset.physics.step_us).round() as usize;
         Ok(BallScrewParams {
             name: preset.name.clone(),
@@ -122,8 +120,7 @@ impl BallScrewParams {
 
     /// The built-in `ppr-ballscrew` preset with `load_kg` on the table.
     pub fn paper(load_kg: f64) -> Result<BallScrewParams, AxisError> {
-        let preset = ringcenter_presets::load_axis("ppr-ballscrew")
-            .expect("the built-in ppr-ballscrew preset parses (checked by the presets' tests)");
+        let preset = ringcenter_presets::load_axis("ppr-ballscrew").expect("the built-in ppr-ballscrew preset parses (checked by the presets' tests)");
         BallScrewParams::from_preset(&preset, load_kg)
     }
 

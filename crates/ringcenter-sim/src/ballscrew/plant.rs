@@ -83,11 +83,7 @@ impl BallScrew {
     /// A table at rest at home with a relaxed contact; `rng` draws the breakaway field.
     pub fn new(p: BallScrewParams, rng: &mut ChaCha8Rng) -> BallScrew {
         let nodes = (p.travel / p.breakaway_correlation).ceil() as usize + 2;
-        let field = if p.breakaway_spread > 0.0 {
-            (0..nodes).map(|_| 1.0 + p.breakaway_spread * rng.gen_range(-1.0..=1.0)).collect()
-        } else {
-            vec![1.0; 2]
-        };
+        let field = if p.breakaway_spread > 0.0 { (0..nodes).map(|_| 1.0 + p.breakaway_spread * rng.gen_range(-1.0..=1.0)).collect() } else { vec![1.0; 2] };
         let theta = p.home / p.screw_ratio;
         BallScrew { p, field, theta, omega: 0.0, current: 0.0, z: 0.0, mode: Mode::Stuck, time: 0.0, input: 0.0 }
     }

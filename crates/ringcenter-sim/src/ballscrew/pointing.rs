@@ -8,9 +8,9 @@
 use super::params::BallScrewParams;
 use super::plant::{BallScrew, OutOfTravel};
 use super::sensors::PositionSensor;
-use ringcenter_core::control::{ControlError, PointingLaw, Pid, PidGains, Ppr, PprParams};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use ringcenter_core::control::{ControlError, Pid, PidGains, PointingLaw, Ppr, PprParams};
 
 /// The settle band of the paper's figures: 1 um.
 pub const SETTLE_BAND: f64 = 1e-6;
@@ -107,8 +107,7 @@ impl StepMetrics {
             Some(_) => None,
         };
         let settling_time = settle_index.map(|k| samples[k].time);
-        let max_error_after_settle = settle_index
-            .map(|k| samples[k..].iter().map(|s| (s.target - s.position).abs()).fold(0.0, f64::max));
+        let max_error_after_settle = settle_index.map(|k| samples[k..].iter().map(|s| (s.target - s.position).abs()).fold(0.0, f64::max));
         let last = samples.last().map(|s| s.target - s.position).unwrap_or(step);
         StepMetrics { step, settling_time, overshoot, final_error: last, max_error_after_settle }
     }
@@ -139,14 +138,7 @@ pub fn check_step(params: &BallScrewParams, step: f64, duration: f64) -> Result<
 /// Run a step of `step` (m) from rest at home for `duration` (s) under `controller`. `seed`
 /// draws the breakaway field and the sensor noise (separate streams, so the field does not
 /// depend on the run length).
-pub fn run_step(
-    params: &BallScrewParams,
-    controller: &Controller,
-    step: f64,
-    duration: f64,
-    seed: u64,
-    slip: Option<Slip>,
-) -> Result<StepRun, PointingError> {
+pub fn run_step(params: &BallScrewParams, controller: &Controller, step: f64, duration: f64, seed: u64, slip: Option<Slip>) -> Result<StepRun, PointingError> {
     check_step(params, step, duration)?;
     let mut field_rng = ChaCha8Rng::seed_from_u64(seed);
     let mut noise_rng = ChaCha8Rng::seed_from_u64(seed);

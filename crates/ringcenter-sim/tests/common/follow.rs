@@ -25,12 +25,7 @@ impl ProbeFollower {
 
 /// Follow for `duration` s at the follower's period: advance, read, command the slide
 /// velocity; `each` sees the station and its feedback after every read.
-pub fn follow<S: Station + VirtualTime>(
-    sim: &mut S,
-    f: &mut ProbeFollower,
-    duration: f64,
-    mut each: impl FnMut(&mut S, &Feedback),
-) -> Result<(), HalError> {
+pub fn follow<S: Station + VirtualTime>(sim: &mut S, f: &mut ProbeFollower, duration: f64, mut each: impl FnMut(&mut S, &Feedback)) -> Result<(), HalError> {
     let info = sim.info().clone();
     f.law.max_velocity = info.slide_max_velocity;
     let t0 = sim.time();

@@ -38,9 +38,7 @@ impl Algebraic {
             Algebraic::Pratt | Algebraic::Hyper | Algebraic::Taubin => {
                 let var_z = m.mzz - mz * mz;
                 let a1 = var_z * mz + 4.0 * cov_xy * mz - m.mxz * m.mxz - m.myz * m.myz;
-                let a0 = m.mxz * (m.mxz * m.myy - m.myz * m.mxy)
-                    + m.myz * (m.myz * m.mxx - m.mxz * m.mxy)
-                    - var_z * cov_xy;
+                let a0 = m.mxz * (m.mxz * m.myy - m.myz * m.mxy) + m.myz * (m.myz * m.mxx - m.mxz * m.mxy) - var_z * cov_xy;
                 // Pratt / Hyper: p(x) = a0 + a1 x + a2 x^2 + 4 x^4; Taubin: a0 + a1 x + a2 x^2 + a3 x^3.
                 let (a2, a3, a4) = match self {
                     Algebraic::Taubin => (-3.0 * mz * mz - m.mzz, 4.0 * mz, 0.0),
@@ -88,8 +86,7 @@ impl Algebraic {
         }
         let r = r2.sqrt();
         let c = a * a + b * b - r2;
-        let alg = m.mzz + 2.0 * c * mz + c * c - 4.0 * (a * m.mxz + b * m.myz)
-            + 4.0 * (a * a * m.mxx + 2.0 * a * b * m.mxy + b * b * m.myy);
+        let alg = m.mzz + 2.0 * c * mz + c * c - 4.0 * (a * m.mxz + b * m.myz) + 4.0 * (a * a * m.mxx + 2.0 * a * b * m.mxy + b * b * m.myy);
         let rms = alg.max(0.0).sqrt() / (2.0 * r);
         Ok(Circle { cx: a + m.mean_x, cy: b + m.mean_y, r, rms })
     }

@@ -32,12 +32,7 @@ pub fn geometric_from(points: &[[f64; 2]], guess: &Circle) -> Result<Circle, Fit
 
 /// The weighted geometric fit: minimises sum w_i (|p_i - c| - r)^2 (all weights 1 when None).
 /// `rms` of the result is the weighted RMS sqrt(sum w e^2 / sum w).
-pub fn geometric_weighted(
-    points: &[[f64; 2]],
-    weights: Option<&[f64]>,
-    guess: &Circle,
-    options: GeometricOptions,
-) -> Result<Circle, FitError> {
+pub fn geometric_weighted(points: &[[f64; 2]], weights: Option<&[f64]>, guess: &Circle, options: GeometricOptions) -> Result<Circle, FitError> {
     check_points(points, 3)?;
     if let Some(w) = weights {
         if w.len() != points.len() {
