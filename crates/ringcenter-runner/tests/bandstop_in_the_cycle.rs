@@ -57,7 +57,10 @@ fn shaped_pushes_overshoot_less_on_the_heavy_part() {
 
 /// Quantum pushes' lead angles, deg, in cycle `k` of the batch seeded 1.
 fn quantum_leads(bandstop: bool, k: usize) -> Vec<f64> {
-    let (station, part, config) = config(bandstop);
+    let (station, part, mut config) = config(bandstop);
+    // The quantum's travel, and with it its timing, follows the cycle's friction estimates,
+    // which the shaping changes: compare the two at the nominal travel.
+    config.friction_estimation = false;
     let q = config.quantum.unwrap().velocity;
     let seed = cycle_seed(1, 0, k);
     let (offset, direction) = random_offset(seed, 1e-3, 20e-3);

@@ -3,9 +3,8 @@
 //! friction estimation every cycle should centre and need fewer pushes than without it.
 //! Measured on seeded batches of 3 to 24 cycles (`examples/robust.rs`, seed 5: the same cycles), with the
 //! estimate inverting the nominal model on the slide's servo loop and the turning table
-//! (docs/planning.md, "Live friction estimation in the cycle"): part 4 at 0.6 and part 1 at
-//! 1.4 meet that; part 4 at 1.4 and part 1 at 0.6 do not and are ignored below with their
-//! figures and reasons.
+//! (docs/planning.md, "Live friction estimation in the cycle"): part 4 at 0.6 and 1.4 and part
+//! 1 at 1.4 meet that; part 1 at 0.6 cannot (below) and is ignored with its figures and reason.
 
 use ringcenter_presets::{load_part, load_station, PartPreset};
 use ringcenter_runner::run::{random_offset, run_cycle, RunSpec};
@@ -60,16 +59,14 @@ fn heavy_part_friction_40_percent_low() {
     gate("thesis-part-4", 0.6, 24);
 }
 
-/// Not met: over 24 cycles estimation off centres 20 with 10.04 pushes, on 23 with 8.71 (a
-/// perfect estimate: 22/24, 8.58). Fewer pushes, but not every cycle: the miss is an endgame
-/// timeout with the part inside the tolerance (true 1.03 um) after seven rounds of an oblique
-/// quantum push out to 34 um and a centre-aimed one back that lands 2.1-5.5 um off (the
-/// guarded limit is 2.0 um); that cycle's one long push gave no estimate, so it plans on the
-/// nominal throughout (docs/cycle.md, "Making the endgame sure"). Before the estimate's model
-/// followed the push as it closed on the part: on 20/24 with 10.29; before the quantum travel
-/// grew with the believed friction: 22/24 with 9.17.
+/// 24 cycles: estimation off 20/24 centred with 10.04 pushes, on 24/24 with 8.67 (a perfect
+/// estimate, BELIEF=1.4 EST=0: 22/24, 8.58). Off, the four misses are endgame timeouts. On, two
+/// things carry it (docs/cycle.md, "Robustness to the true friction"): the estimate's model
+/// follows each push as it closed on the part (before: on 20/24 with 10.29), and the quantum
+/// push's travel past contact grows with the cycle's estimates above the nominal (before: 22/24
+/// with 9.17; with the dead-banded planning value instead of the estimates' mean, 23/24 with
+/// 8.71: one cycle whose only long push read 0.172 kept the nominal travel and timed out).
 #[test]
-#[ignore]
 fn heavy_part_friction_40_percent_high() {
     gate("thesis-part-4", 1.4, 24);
 }

@@ -999,12 +999,20 @@ impl Cycle {
     }
 
     /// The one-quantum plateau is a band of travel past contact that moves with the breakaway
-    /// compression F_s / k: the travel grows with the friction the planner believes above the
-    /// nominal (part 4 at 1.4x, 24 cycles: 22 -> 23 centred, 9.17 -> 8.71 pushes). Below it
-    /// the configured travel is kept: shrunk with the estimate, part 4 at 0.6x lost two of 24
+    /// compression F_s / k: the travel grows with this cycle's friction estimates above the
+    /// nominal. Their plain mean, not the planning value: the nominal prior and the dead band
+    /// keep the compensation's landings from the estimates' scatter, but the plateau is wide
+    /// enough for that scatter. Part 4 at 1.4x, 24 cycles: 22 -> 24 centred, 9.17 -> 8.67
+    /// pushes (the planning value: 23, 8.71); nominal 4-part batches, seeds 1-5: part 4's mean
+    /// 23.06 -> 22.98 s, 6.50 -> 6.44 pushes, 249 -> 250 of 250 centred. Below the nominal the
+    /// configured travel is kept: shrunk with the estimate, part 4 at 0.6x lost two of 24
     /// cycles to endgame timeouts.
     fn quantum_travel_scale(&self) -> f64 {
-        self.planner.reaction.map_or(1.0, |r| (r.mu_static / self.cfg.reaction.mu_static).max(1.0))
+        let (sum, n) = self.friction_sum;
+        if n == 0 {
+            return 1.0;
+        }
+        (sum / n as f64 / self.cfg.reaction.mu_static).max(1.0)
     }
 
     /// The part's form error where the outline faces table direction `at`, m: from the form
