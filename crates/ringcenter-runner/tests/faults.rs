@@ -2,7 +2,7 @@
 //! a push stops the slide within one servo period and the spindle under its deceleration
 //! limit, with a complete record; a spindle forced above the centrifugal limit (eq. 3.8) makes
 //! the part slip, detected, never reported centred; a cycle centred before its timeout is not
-//! failed by the retract that follows.
+//! failed by the retract that follows; a short-arc model after a push is no evidence of a slip.
 
 mod common;
 use ringcenter_sim::{SimOptions, SimStation};
@@ -117,4 +117,19 @@ fn a_cycle_centred_before_the_timeout_is_not_failed_by_its_retract() {
     assert!(first.result.total_time > t + 0.5);
     let again = ringcenter_runner::run_cycle(&spec(t + 0.05)).unwrap();
     assert!(again.result.centered && again.result.fault.is_none(), "{:?}", again.result);
+}
+
+/// A false slip: in batch seed 3 (part 2's row, cycle 8) the first model after the third push,
+/// on a short arc, read 927 um for a part at 881 um and the next one 0.12 s later 123 um away;
+/// the slip check took that as the part moving by itself and faulted `part_slipped` although
+/// the part never moved. The check now compares only models of a quarter turn or more; the
+/// spindle test above still catches a real slip.
+#[test]
+fn a_short_arc_after_a_push_is_no_slip() {
+    let part = common::part("thesis-part-2");
+    let seed = ringcenter_runner::batch::cycle_seed(3, 1, 8);
+    let (offset, direction) = ringcenter_runner::run::random_offset(seed, 1e-3, 20e-3);
+    let o = common::run(&part, common::config(&part), seed, offset, direction);
+    assert!(o.result.fault.is_none(), "{:?}", o.result.fault);
+    assert!(o.result.centered && o.final_offset_true() <= 2.5e-6, "{:.2} um true", o.final_offset_true() * 1e6);
 }

@@ -27,7 +27,7 @@ use ringcenter_core::planning::spindle::SpindleRule;
 use ringcenter_core::planning::velocity::EnergyBalance;
 use ringcenter_hal::{Command, Feedback, HalError, Station, StationInfo};
 use serde::Serialize;
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 /// The outcome of one cycle.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -756,7 +756,11 @@ impl Cycle {
             }
             self.log.push(t, Event::Adaptation(self.adaptation.model_update(centre)));
         }
-        self.last_model_without_push = Some(e);
+        // The slip check compares against models of a quarter turn or more: the first models
+        // after a push see a short arc, where the form leaks into the centre by more than their
+        // fit's sigma says (part 2: 927 um read for 881 um true, the next model 123 um away, a
+        // false `part_slipped`).
+        self.last_model_without_push = (e.covered() >= FRAC_PI_2).then_some(e);
         self.last_valid = Some(e);
         if e.offset >= 0.98 * e.radius {
             self.fail(t, Fault::NoPart { detail: format!("offset {:.3} mm is not inside the radius {:.3} mm", e.offset * 1e3, e.radius * 1e3) }, station);
