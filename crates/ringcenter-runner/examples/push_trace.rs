@@ -8,7 +8,7 @@
 //! carriage's velocity is near zero, which the impact can cause: the estimate's travel (the
 //! planned one) is the one to compare.
 use ringcenter_core::planning::push_friction::{turning_table_slide, PushObservation};
-use ringcenter_core::planning::reaction::{simulate, FinitePush};
+use ringcenter_core::planning::reaction::{push_then_slide, FinitePush};
 use ringcenter_presets::*;
 use ringcenter_runner::run::random_offset;
 use ringcenter_sim::{SimOptions, SimStation};
@@ -136,9 +136,9 @@ fn main() {
                 profile: None,
             };
             let path = FinitePush { velocity: f.velocity, travel, decel: config.moves.accel };
-            let out = simulate(&model, &path, path.end_time() + 1.0, None, Some(path.end_time())).unwrap();
+            let out = push_then_slide(&model, &path, path.end_time(), path.velocity).unwrap();
             let still = (out.final_position - travel).max(0.0);
-            let rigid = simulate(&config.reaction, &path, path.end_time() + 1.0, None, Some(path.end_time())).unwrap();
+            let rigid = push_then_slide(&config.reaction, &path, path.end_time(), path.velocity).unwrap();
             let rigid_slide = (rigid.final_position - travel).max(0.0);
             println!("\n    rigid planner model: slide {:.1} um (measured / model {:.2})", rigid_slide * 1e6, f.free_slide / rigid_slide);
             println!(

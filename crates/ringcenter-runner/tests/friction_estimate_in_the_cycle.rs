@@ -7,34 +7,20 @@
 //! with plain pushes, the fast ones 0.06-0.11, and +5.9 % (-25.9 / +241 %) shaped
 //! (docs/cycle.md, "Robustness to the true friction").
 
-use ringcenter_presets::{load_part, load_station, PartPreset};
-use ringcenter_runner::run::{random_offset, run_cycle, RunSpec};
+mod common;
+
 use ringcenter_station::events::Event;
-use ringcenter_station::CycleConfig;
 
 /// Median and 10 / 90 % points of (estimate / truth - 1) over `n` cycles.
 fn errors(factor: f64, shaped: bool, n: u64) -> (f64, f64, f64, usize) {
-    let station = load_station("thesis-prototype").unwrap();
-    let p = load_part("thesis-part-4").unwrap();
-    let truth = PartPreset { mu_static: p.mu_static * factor, mu_kinetic: p.mu_kinetic.map(|m| m * factor), ..p.clone() };
-    let mut config = CycleConfig::new(&station, &p);
+    let p = common::part("thesis-part-4");
+    let truth = common::with_friction(&p, factor);
+    let mut config = common::config(&p);
     config.bandstop = shaped;
     config.runaway_growth = f64::INFINITY;
     let mut e = Vec::new();
     for k in 0..n {
-        let seed = 5000 + k;
-        let (offset, direction) = random_offset(seed, 1e-3, 20e-3);
-        let spec = RunSpec {
-            station: station.clone(),
-            part: p.clone(),
-            true_part: Some(truth.clone()),
-            config: config.clone(),
-            seed,
-            offset,
-            direction,
-            pacing: Default::default(),
-        };
-        let out = run_cycle(&spec).unwrap();
+        let out = common::run_off_nominal(&p, &truth, &config, k);
         e.extend(out.log.iter().filter_map(|t| match &t.event {
             Event::FrictionEstimated(f) => Some(f.mu_static / truth.mu_static - 1.0),
             _ => None,

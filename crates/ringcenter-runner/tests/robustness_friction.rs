@@ -6,36 +6,22 @@
 //! (docs/planning.md, "Live friction estimation in the cycle"): part 4 at 0.6 and 1.4 and part
 //! 1 at 1.4 meet that; part 1 at 0.6 cannot (below) and is ignored with its figures and reason.
 
-use ringcenter_presets::{load_part, load_station, PartPreset};
-use ringcenter_runner::run::{random_offset, run_cycle, RunSpec};
+mod common;
+
 use ringcenter_station::events::Fault;
-use ringcenter_station::CycleConfig;
 
 /// (centred, mean pushes) over `n` seeded cycles.
 fn batch(part: &str, factor: f64, estimation: bool, n: u64) -> (usize, f64) {
-    let station = load_station("thesis-prototype").unwrap();
-    let p = load_part(part).unwrap();
-    let truth = PartPreset { mu_static: p.mu_static * factor, mu_kinetic: p.mu_kinetic.map(|m| m * factor), ..p.clone() };
-    let mut config = CycleConfig::new(&station, &p);
+    let p = common::part(part);
+    let truth = common::with_friction(&p, factor);
+    let mut config = common::config(&p);
     config.friction_estimation = estimation;
     // The question is how many pushes centring takes: both cycles push on to the timeout
     // rather than stop at `part_runs_away` (kept for the last test below).
     config.runaway_growth = f64::INFINITY;
     let (mut ok, mut pushes) = (0, 0);
     for k in 0..n {
-        let seed = 5000 + k;
-        let (offset, direction) = random_offset(seed, 1e-3, 20e-3);
-        let spec = RunSpec {
-            station: station.clone(),
-            part: p.clone(),
-            true_part: Some(truth.clone()),
-            config: config.clone(),
-            seed,
-            offset,
-            direction,
-            pacing: Default::default(),
-        };
-        let out = run_cycle(&spec).unwrap();
+        let out = common::run_off_nominal(&p, &truth, &config, k);
         ok += (out.result.centered && out.final_offset_true() <= 2.5e-6) as usize;
         pushes += out.result.pushes;
     }
@@ -99,24 +85,12 @@ fn light_part_friction_40_percent_low() {
 /// with the part 0.37-0.82 m away: pushed out past the largest offset at 60 rpm, it slid off).
 #[test]
 fn light_part_below_the_probe_force_faults_as_running_away() {
-    let station = load_station("thesis-prototype").unwrap();
-    let p = load_part("thesis-part-1").unwrap();
-    let truth = PartPreset { mu_static: p.mu_static * 0.6, mu_kinetic: p.mu_kinetic.map(|m| m * 0.6), ..p.clone() };
-    let config = CycleConfig::new(&station, &p);
+    let p = common::part("thesis-part-1");
+    let truth = common::with_friction(&p, 0.6);
+    let config = common::config(&p);
     for k in 0..3 {
         let seed = 5000 + k;
-        let (offset, direction) = random_offset(seed, 1e-3, 20e-3);
-        let spec = RunSpec {
-            station: station.clone(),
-            part: p.clone(),
-            true_part: Some(truth.clone()),
-            config: config.clone(),
-            seed,
-            offset,
-            direction,
-            pacing: Default::default(),
-        };
-        let out = run_cycle(&spec).unwrap();
+        let out = common::run_off_nominal(&p, &truth, &config, k);
         match &out.result.fault {
             Some(Fault::PartRunsAway { detail }) => assert!(detail.contains("0.69 N"), "{detail}"),
             other => panic!("seed {seed}: expected part_runs_away, got {other:?}"),

@@ -13,7 +13,7 @@
 //! `min_contact_travel` past the touch point (by default twice the compression F_s / k that
 //! breaks the part loose), and this is reported when it binds.
 
-use super::reaction::{simulate, FinitePush, ReactionParams, ReactionTable};
+use super::reaction::{push_then_slide, FinitePush, ReactionParams, ReactionTable};
 use super::{non_negative, positive, PlanningError};
 use serde::Serialize;
 
@@ -84,11 +84,7 @@ pub fn compensate(table: &ReactionTable, wanted_move: f64, velocity: f64, config
 /// past first contact before decelerating to rest at `decel`, by the reaction model.
 pub fn landing_position(params: &ReactionParams, velocity: f64, travel: f64, decel: f64) -> Result<f64, PlanningError> {
     let path = FinitePush { velocity, travel: travel.max(0.0), decel };
-    let end = path.end_time();
-    // Enough time for the longest free slide the bias and friction allow, plus the push.
-    let decel_part = (params.kinetic_force() - params.bias_force) / params.mass;
-    let slide_time = 4.0 * velocity / decel_part.max(1e-3) + 0.1;
-    Ok(simulate(params, &path, end + slide_time + 0.05, None, Some(end))?.final_position)
+    Ok(push_then_slide(params, &path, path.end_time(), velocity)?.final_position)
 }
 
 /// Model-predictive free-sliding compensation: the pusher travel past first contact (and if

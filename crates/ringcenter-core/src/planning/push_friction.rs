@@ -28,7 +28,7 @@
 //! modelling task's time, never in the servo tick.
 
 use super::friction_estimate::FrictionEstimate;
-use super::reaction::{simulate, FinitePush, PusherPath, ReactionParams, StreamedPath};
+use super::reaction::{push_then_slide, FinitePush, ReactionParams, StreamedPath};
 use super::{non_negative, positive, PlanningError};
 
 /// Points of the mu sweep.
@@ -135,14 +135,6 @@ pub fn turning_table_slide(p: &ReactionParams, slide_1d: f64, o: &PushObservatio
     ((d[0] * d[0] + d[1] * d[1]).sqrt() - o.travel).max(0.0)
 }
 
-/// The model's push along `path`, which ends at `end`, and the part's slide after it, for a
-/// push no faster than `top` m/s.
-fn push_and_slide<P: PusherPath>(p: &ReactionParams, path: &P, end: f64, top: f64) -> Result<super::reaction::PushOutcome, PlanningError> {
-    let decel_part = (p.kinetic_force() - p.bias_force) / p.mass;
-    let slide_time = 4.0 * top / decel_part.max(1e-3) + 0.1;
-    simulate(p, path, end + slide_time + 0.05, None, Some(end))
-}
-
 /// Peak force and free slide (final part position minus travel) the model gives for this push
 /// at `mu` (mu_k / mu_s kept).
 fn model(nominal: &ReactionParams, mu: f64, o: &PushObservation) -> Result<(f64, f64), PlanningError> {
@@ -151,11 +143,11 @@ fn model(nominal: &ReactionParams, mu: f64, o: &PushObservation) -> Result<(f64,
         Some(c) if c.speeds.len() >= 2 => {
             let path = StreamedPath::new(c.speeds[0], &c.speeds[1..], c.period);
             let top = c.speeds.iter().cloned().fold(o.velocity, f64::max);
-            push_and_slide(&p, &path, (c.speeds.len() - 1) as f64 * c.period, top)?
+            push_then_slide(&p, &path, (c.speeds.len() - 1) as f64 * c.period, top)?
         }
         _ => {
             let path = FinitePush { velocity: o.velocity, travel: o.travel, decel: o.decel };
-            push_and_slide(&p, &path, path.end_time(), o.velocity)?
+            push_then_slide(&p, &path, path.end_time(), o.velocity)?
         }
     };
     let still = (out.final_position - o.travel).max(0.0);
@@ -283,22 +275,19 @@ pub fn estimate_push(nominal: &ReactionParams, o: &PushObservation) -> Result<Op
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::planning::reaction::PusherPath;
+
+    /// A 2 mm push at 3000 mm/min on a still table, nothing measured yet.
+    fn still_push() -> PushObservation {
+        PushObservation { velocity: 3000.0 / 60e3, travel: 2e-3, decel: 2.0, peak_force: None, free_slide: None, table_rate: 0.0, offset: 10e-3, profile: None }
+    }
 
     /// The model's own push, read back: both estimators return the mu that made it.
     #[test]
     fn recovers_the_models_own_friction() {
         let nominal = ReactionParams { bias_force: 0.6, ..ReactionParams::thesis(18.9) };
         for true_mu in [0.09, 0.15, 0.21] {
-            let o = PushObservation {
-                velocity: 3000.0 / 60e3,
-                travel: 2e-3,
-                decel: 2.0,
-                peak_force: None,
-                free_slide: None,
-                table_rate: 0.0,
-                offset: 10e-3,
-                profile: None,
-            };
+            let o = still_push();
             let (f, d) = model(&nominal, true_mu, &o).unwrap();
             let e = estimate_push(&nominal, &PushObservation { peak_force: Some(f), free_slide: Some(d), ..o.clone() }).unwrap().unwrap();
             assert!((e.mu_static - true_mu).abs() < 0.05 * true_mu, "mu {true_mu}: {e:?}");
@@ -312,16 +301,7 @@ mod tests {
     #[test]
     fn a_closing_profile_is_the_path_the_model_follows() {
         let nominal = ReactionParams { bias_force: 0.6, ..ReactionParams::thesis(18.9) };
-        let o = PushObservation {
-            velocity: 3000.0 / 60e3,
-            travel: 2e-3,
-            decel: 2.0,
-            peak_force: None,
-            free_slide: None,
-            table_rate: 0.0,
-            offset: 10e-3,
-            profile: None,
-        };
+        let o = still_push();
         let path = FinitePush { velocity: o.velocity, travel: o.travel, decel: o.decel };
         let period = 1e-4;
         let n = (path.end_time() / period).ceil() as usize;

@@ -350,6 +350,15 @@ impl<P: PusherPath> Sim<'_, P> {
     }
 }
 
+/// A finite push along `path`, the pusher at rest from `end` s on, and the part's free slide
+/// after it, for a pusher no faster than `top` m/s: simulated long enough for the longest free
+/// slide the kinetic friction less the bias force allows, ending once all is at rest.
+pub fn push_then_slide<P: PusherPath>(params: &ReactionParams, path: &P, end: f64, top: f64) -> Result<PushOutcome, PlanningError> {
+    let decel_part = (params.kinetic_force() - params.bias_force) / params.mass;
+    let slide_time = 4.0 * top / decel_part.max(1e-3) + 0.1;
+    simulate(params, path, end + slide_time + 0.05, None, Some(end))
+}
+
 /// Simulate a push along `path` for at most `duration` s with RK4 step `step` (None: the
 /// part's [`ReactionParams::default_step`]; with a servo slide a given step is shortened to
 /// divide the servo period). The part starts at rest at x = 0, touching the pusher, the
