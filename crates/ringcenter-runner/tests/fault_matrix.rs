@@ -76,10 +76,12 @@ const CASES: &[Case] = &[
     // Frozen: 5 periods once a still part's model says the reading had to move 20 counts, 2
     // periods pressed without force in contact, at the latest the 41 readings its noise needs.
     // A light part's push leaves it flying, neither pressed nor modelled: the judge of the push
-    // may find it run away first (0.35 s, a controlled stop that moves the slide away).
+    // may find it run away first (0.35 s, a controlled stop that moves the slide away). Its
+    // plunger is lifted in the push: frozen there, it sits at its stroke's end without the
+    // end's flag, which is how a dead channel reads.
     Case {
         spec: "probe-stuck",
-        expect: |m, heavy| Detect(if m == Moment::MidPush && !heavy { &["probe_stuck", "part_runs_away"] } else { &["probe_stuck"] }, 420.0),
+        expect: |m, heavy| Detect(if m == Moment::MidPush && !heavy { &["probe_stuck", "probe_dead", "part_runs_away"] } else { &["probe_stuck"] }, 420.0),
     },
     Case { spec: "probe-spike", expect: |_, _| RideThrough },
     // A storm: six 10 mm spikes 20 ms apart, the sixth within the last 50 readings.
@@ -121,6 +123,17 @@ const CASES: &[Case] = &[
     Case { spec: "planning-overrun:7", expect: |_, _| Detect(&["planning_overrun"], 7.0) },
 ];
 
+/// How long a case's fault cannot be seen, ms: a fault of the probe's readings of the part
+/// while the plunger is lifted off it. (A lifted plunger reads its own stop: stuck or dead
+/// readings look like it; over range it cannot read, and that is caught at once.)
+fn blind(case: &Case, when: At) -> f64 {
+    if case.spec.starts_with("probe-") && case.spec != "probe-over-range" {
+        when.lifted_ms
+    } else {
+        0.0
+    }
+}
+
 fn spec_for(station: &StationPreset, part: &str) -> RunSpec {
     let part = load_part(part).unwrap();
     let config = CycleConfig::new(station, &part);
@@ -128,17 +141,42 @@ fn spec_for(station: &StationPreset, part: &str) -> RunSpec {
     RunSpec { station: station.clone(), part, true_part: None, config, seed: SEED, offset, direction, pacing: Default::default(), injections: Vec::new() }
 }
 
-/// The three moments of the clean run, s: half-way between two ticks, so a fault of the
-/// sensors shows in the next reading and a physical one starts between readings.
-fn moments(clean: &RunOutcome) -> [(Moment, f64); 3] {
+/// A moment of the clean run: when, s (half-way between two ticks, so a fault of the sensors
+/// shows in the next reading and a physical one starts between readings), and how long after
+/// it the probe is lifted off the part, ms (0 when it is on the part).
+#[derive(Debug, Clone, Copy)]
+struct At {
+    moment: Moment,
+    t: f64,
+    lifted_ms: f64,
+}
+
+/// The three moments of the clean run: following, mid-way through the first push's controlled
+/// move, and verifying.
+fn moments(clean: &RunOutcome) -> [At; 3] {
     let ev = &clean.log.events;
-    let phase_at = |p: Phase| ev.iter().find(|e| matches!(e.event, Event::Phase { phase } if phase == p)).map(|e| e.t).unwrap();
-    let follow = phase_at(Phase::Follow);
-    let cm = phase_at(Phase::ControlledMove);
-    let settle = ev.iter().find(|e| e.t > cm && matches!(e.event, Event::Phase { phase: Phase::Settle })).map(|e| e.t).unwrap();
+    let phases: Vec<(f64, Phase)> = ev
+        .iter()
+        .filter_map(|e| match e.event {
+            Event::Phase { phase } => Some((e.t, phase)),
+            _ => None,
+        })
+        .collect();
+    let first = |p: Phase| phases.iter().position(|&(_, q)| q == p).unwrap();
+    let follow = phases[first(Phase::Follow)].0;
+    let cm = first(Phase::ControlledMove);
     let centred = ev.iter().find(|e| matches!(e.event, Event::Centred { .. })).map(|e| e.t).expect("the clean run is centred");
     let mid = |t: f64| (t / PERIOD).floor() * PERIOD + 0.5 * PERIOD;
-    [(Moment::Following, mid(follow + 0.3)), (Moment::MidPush, mid(0.5 * (cm + settle))), (Moment::Verifying, mid(centred - 0.5))]
+    let push = mid(0.5 * (phases[cm].0 + phases[cm + 1].0));
+    // A light part's push lifts the plunger from the jump-in until it is let down again
+    // (the phase after LowerProbe): no reading of the part to check till then.
+    let landing = phases[cm..].iter().position(|&(_, q)| q == Phase::LowerProbe).map(|k| phases[cm + k + 1].0);
+    let lifted_ms = landing.map_or(0.0, |l| (l - push) * 1e3);
+    [
+        At { moment: Moment::Following, t: mid(follow + 0.3), lifted_ms: 0.0 },
+        At { moment: Moment::MidPush, t: push, lifted_ms },
+        At { moment: Moment::Verifying, t: mid(centred - 0.5), lifted_ms: 0.0 },
+    ]
 }
 
 fn injections(spec: &str, at: f64) -> Vec<ringcenter_sim::Injection> {
@@ -156,7 +194,8 @@ fn injections(spec: &str, at: f64) -> Vec<ringcenter_sim::Injection> {
 }
 
 /// One row's outcome: the table line, and what failed.
-fn run_case(base: &RunSpec, station: &StationPreset, heavy: bool, moment: Moment, at: f64, case: &Case) -> (String, Vec<String>) {
+fn run_case(base: &RunSpec, station: &StationPreset, heavy: bool, when: At, case: &Case) -> (String, Vec<String>) {
+    let (moment, at) = (when.moment, when.t);
     let spec = RunSpec { injections: injections(case.spec, at), ..base.clone() };
     let out = run_cycle(&spec).unwrap_or_else(|e| panic!("{} at {at}: {e}", case.spec));
     let r = out.safety.clone().expect("a safety record");
@@ -165,8 +204,8 @@ fn run_case(base: &RunSpec, station: &StationPreset, heavy: bool, moment: Moment
     let mut fail = |what: String| bad.push(format!("{} {:?} {}: {what}", base.part.name, moment, case.spec));
     let detected = r.fault_detected_after_ms.unwrap_or(f64::NAN);
     let (names, within, may_ride) = match expect {
-        Detect(n, w) => (n, w, false),
-        DetectOrRide(n, w) => (n, w, true),
+        Detect(n, w) => (n, w + blind(case, when), false),
+        DetectOrRide(n, w) => (n, w + blind(case, when), true),
         RideThrough => (&[][..], 0.0, true),
         Any => (&[][..], f64::INFINITY, true),
     };
@@ -279,13 +318,13 @@ fn matrix(part: &str, heavy: bool) {
     let base = spec_for(&station, part);
     let clean = run_cycle(&base).unwrap();
     let moments = moments(&clean);
-    let rows: Vec<(Moment, f64, &Case)> = moments
+    let rows: Vec<(At, &Case)> = moments
         .iter()
-        .flat_map(|&(m, at)| {
-            CASES.iter().filter(move |c| heavy || !c.spec.contains(":1500")).filter(move |c| !heavy || !c.spec.contains(":1000")).map(move |c| (m, at, c))
+        .flat_map(|&at| {
+            CASES.iter().filter(move |c| heavy || !c.spec.contains(":1500")).filter(move |c| !heavy || !c.spec.contains(":1000")).map(move |c| (at, c))
         })
         .collect();
-    let results: Vec<(String, Vec<String>)> = rows.par_iter().map(|&(m, at, c)| run_case(&base, &station, heavy, m, at, c)).collect();
+    let results: Vec<(String, Vec<String>)> = rows.par_iter().map(|&(at, c)| run_case(&base, &station, heavy, at, c)).collect();
     // One print, so the two parts' tables do not interleave.
     let mut table = format!("{part}: moments {moments:?}\n");
     let mut failures = Vec::new();

@@ -380,7 +380,8 @@ impl<S: Physical> Station for FaultInjector<S> {
             let active = s.active(t);
             match s.inj.kind {
                 FaultKind::ProbeStuck if active => {
-                    fb.probe = *s.frozen.get_or_insert(fb.probe);
+                    // The gauge's channel freezes; the lift-off's own switch goes on reporting.
+                    fb.probe = ringcenter_hal::ProbeReading { lifted: fb.probe.lifted, ..*s.frozen.get_or_insert(fb.probe) };
                     touched = true;
                 }
                 FaultKind::ProbeOverRange if active => {

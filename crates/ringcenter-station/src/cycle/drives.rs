@@ -96,13 +96,15 @@ pub struct Shadow {
     /// An E-stop was commanded: the drives brake at rates the controller does not know, then
     /// power off; nothing is shadowed after it.
     pub estopped: bool,
+    /// The probe's lift-off as last commanded (up?) and when, s.
+    pub lift: (bool, f64),
     /// Cycle time the shadow is at, s (NaN: not started).
     pub time: f64,
 }
 
 impl Default for Shadow {
     fn default() -> Self {
-        Shadow { slide: ReferenceGenerator::new(0.0), spindle: SpindleRamp::default(), estopped: false, time: f64::NAN }
+        Shadow { slide: ReferenceGenerator::new(0.0), spindle: SpindleRamp::default(), estopped: false, lift: (false, 0.0), time: f64::NAN }
     }
 }
 
@@ -145,8 +147,7 @@ impl Shadow {
                 self.spindle.target = 0.0;
                 self.spindle.accel = info.spindle_max_accel;
             }
-            // The probe's lift moves neither axis.
-            Command::ProbeLift { .. } => {}
+            Command::ProbeLift { lifted } => self.lift = (*lifted, self.time),
         }
     }
 }

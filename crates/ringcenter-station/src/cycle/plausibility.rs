@@ -92,6 +92,10 @@ pub enum Check {
     /// not touch the part before the controlled move (1 period; no normal cycle over the
     /// presets read more than the sensor's noise there).
     ForceBeforeContact,
+    /// The probe's lift-off reports another state than commanded for longer than its travel
+    /// time plus two periods: the plunger is not where the cycle needs it (up for a push, down
+    /// on the part to follow it).
+    ProbeLift,
 }
 
 impl Check {
@@ -113,6 +117,7 @@ impl Check {
             Check::ForcePressedWithoutForce => "force_pressed_without_force",
             Check::ForceBeyondPush => "force_beyond_push",
             Check::ForceBeforeContact => "force_before_contact",
+            Check::ProbeLift => "probe_lift",
         }
     }
 }
@@ -209,6 +214,9 @@ struct Limits {
     probe_m_per_count: f64,
     stroke_counts: i64,
     face: f64,
+    /// The lift-off's travel time and the servo period, s.
+    lift_time: f64,
+    period: f64,
     part_radius: f64,
     max_offset: f64,
     /// The largest acceleration of a part sliding free on the table, m/s^2.
@@ -326,6 +334,8 @@ impl Plausibility {
             probe_m_per_count: info.probe_m_per_count,
             stroke_counts: (info.probe_stroke / info.probe_m_per_count).round() as i64,
             face: cfg.face_extension,
+            lift_time: info.probe_lift_time.unwrap_or(0.0),
+            period: cfg.servo_period(),
             part_radius: cfg.part_radius,
             max_offset: cfg.max_offset,
             sliding: cfg.friction_max_factor.max(1.0) * cfg.mu_static * G,
@@ -413,6 +423,9 @@ impl Plausibility {
         ) && tick.stop.is_none()
             // A lifted plunger reads itself, not the part: nothing to check it against.
             && !fb.probe.lifted;
+        if seen.fault.is_none() {
+            seen.fault = self.lift(t, fb.probe.lifted);
+        }
         if probing {
             let (probe, fault) = self.probe(tick, fb, slide, theta);
             seen.probe = probe;
@@ -421,12 +434,26 @@ impl Plausibility {
             }
         } else {
             self.reset_probe();
+            // A lifted plunger is held in: over its stroke it cannot read.
+            if fb.probe.lifted && fb.probe.over_range && tick.stop.is_none() && seen.fault.is_none() {
+                seen.fault = Some((Check::ProbeLeftStroke, Fault::ProbeOverRange));
+            }
         }
         if seen.fault.is_none() && tick.stop.is_none() {
             seen.fault = self.force(tick, fb.force_volts, force, fb, seen.probe);
         }
         self.speed_prev = self.shadow.spindle.speed;
         seen
+    }
+
+    fn lift(&self, t: f64, lifted: bool) -> Option<(Check, Fault)> {
+        let (up, since) = self.shadow.lift;
+        let late = t - since - self.limits.lift_time;
+        (lifted != up && late > 1.5 * self.limits.period).then(|| {
+            let (is, should) = if lifted { ("up", "down") } else { ("down", "up") };
+            let detail = format!("the probe's lift-off reports {is} {:.0} ms after it was commanded {should}", (t - since) * 1e3);
+            (Check::ProbeLift, Fault::DriveNotFollowing { axis: "probe lift".into(), detail })
+        })
     }
 
     fn spindle(&mut self, counts: i64, theta: f64) -> Option<(Check, Fault)> {
@@ -795,6 +822,7 @@ mod tests {
             slide_max_accel: 2.56,
             stream_period: 1e-3,
             probe_m_per_count: 50e-9,
+            probe_lift_time: None,
             probe_stroke: 25e-3,
             force_v_per_n: 0.0112,
             force_range_n: 7446.0,
@@ -841,7 +869,7 @@ mod tests {
             Feedback {
                 spindle_counts: (theta * 4000.0 / TAU).floor() as i64,
                 slide_counts: (slide / 20e-9).round() as i64,
-                probe: ProbeReading { counts: (ext / 50e-9).round() as i64 + (self.k % 3) as i64, over_range: false, bottomed_out: false },
+                probe: ProbeReading { counts: (ext / 50e-9).round() as i64 + (self.k % 3) as i64, over_range: false, bottomed_out: false, lifted: false },
                 force_volts: force * 0.0112,
                 ..Feedback::default()
             }
@@ -941,7 +969,7 @@ mod tests {
         let mut s = Scene::new(5e-3, TAU);
         s.run(60, Phase::Follow, |k, fb| {
             if k > 40 {
-                fb.probe = ProbeReading { counts: 500_000, over_range: true, bottomed_out: false };
+                fb.probe = ProbeReading { counts: 500_000, over_range: true, bottomed_out: false, lifted: false };
             }
         });
         let (t, check, fault) = s.first_fault().unwrap();
@@ -954,7 +982,7 @@ mod tests {
         let mut s = Scene::new(5e-3, TAU);
         s.run(60, Phase::Follow, |k, fb| {
             if k > 40 {
-                fb.probe = ProbeReading { counts: 0, over_range: false, bottomed_out: false };
+                fb.probe = ProbeReading { counts: 0, over_range: false, bottomed_out: false, lifted: false };
             }
         });
         let (t, check, fault) = s.first_fault().unwrap();
