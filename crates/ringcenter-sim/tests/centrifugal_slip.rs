@@ -25,12 +25,18 @@ fn slip_speed_at(presliding: bool, variation: f64, dir: [f64; 2]) -> f64 {
     // A slow ramp: the Euler force m (dw/dt) d stays below 0.2% of the friction limit.
     sim.command(Command::SpindleSpeed { speed: 6.0, accel: 0.02 }).unwrap();
     let mut at = None;
-    run_until(&mut sim, 300.0, 5e-3, |sim| {
-        let o = sim.oracle();
-        if at.is_none() && o.events.breakaways > 0 {
-            at = Some(o.spindle_speed);
-        }
-    });
+    // Second by second until it slips: once slipping it slides on, off the table in the end
+    // (where the twin stops with a fault).
+    let mut t = 0.0;
+    while at.is_none() && t < 300.0 {
+        t += 1.0;
+        run_until(&mut sim, t, 5e-3, |sim| {
+            let o = sim.oracle();
+            if at.is_none() && o.events.breakaways > 0 {
+                at = Some(o.spindle_speed);
+            }
+        });
+    }
     at.expect("the part never slipped")
 }
 
