@@ -13,6 +13,10 @@ fn closed_form_coulomb_stick_slip() {
     let mut s = reaction_model(station());
     s.pusher.stiffness_n_per_mm = 0.002;
     s.pusher.damping_n_s_per_mm = 0.0;
+    // The soft spring is the pusher here: it compresses by up to 0.75 m, which the twin's bound
+    // on the pusher's depth into the part (its tip) must allow. On the line of centres the tip's
+    // radius changes nothing else.
+    s.pusher.tip_radius_mm = 1000.0;
     s.slide.max_position_mm = 20_000.0;
     s.slide.home_position_mm = 10_000.0;
     s.physics.max_step_us = 200.0;
