@@ -36,7 +36,7 @@ fn run_json_has_the_documented_keys_and_exit_code_follows_the_outcome() {
     }
     let code = out.status.code().unwrap();
     match (v["fault"].is_null(), v["centered"].as_bool().unwrap()) {
-        (false, _) => assert_eq!(code, 2),
+        (false, _) => assert_eq!(code, 3),
         (true, true) => assert_eq!(code, 0),
         (true, false) => assert_eq!(code, 1),
     }
@@ -188,4 +188,19 @@ fn roundness_refuses_bad_profiles_naming_the_line() {
         assert!(stderr(&out).contains(needle), "{file}: {}", stderr(&out));
     }
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_part_the_station_cannot_hold_is_refused_before_motion_with_exit_2() {
+    let dir = std::env::temp_dir().join(format!("ringcenter-refuse-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let part = dir.join("feather.toml");
+    std::fs::write(&part, "mass_kg = 0.1\nouter_diameter_mm = 80\nmu_static = 0.15\n").unwrap();
+    let out = ringcenter(&["run", "--part", part.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    let e = stderr(&out);
+    // One line naming the part's force budget, the probe's force and what would make it work.
+    assert_eq!(e.trim().lines().count(), 1, "{e}");
+    assert!(e.contains("0.1 kg") && e.contains("0.14 N") && e.contains("a gauge of at most"), "{e}");
+    assert!(out.stdout.is_empty());
 }

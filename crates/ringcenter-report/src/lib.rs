@@ -11,7 +11,5 @@ pub mod polar;
 pub mod roundness;
 pub mod svg;
 
-/// What made a report, for its header: the program and its version.
-pub fn software_version() -> String {
-    format!("ringcenter {}", env!("CARGO_PKG_VERSION"))
-}
+// What made a report (its header's "software") is `ringcenter_runner::output::software_version()`:
+// the version and the git commit, the same string every JSON document carries.

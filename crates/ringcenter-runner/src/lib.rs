@@ -6,8 +6,10 @@
 
 pub mod batch;
 pub mod fresh_seeds;
+pub mod output;
 pub mod run;
 pub mod safety;
+pub mod sweep;
 
 pub use batch::{run_batch, run_batch_cycles, run_batch_cycles_keeping, BatchSpec, CycleRecord, PartBatch, PartStats, TimeStats};
 pub use run::{run_cycle, PushTruth, RunOutcome, RunSpec};

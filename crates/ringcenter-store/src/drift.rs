@@ -30,7 +30,7 @@ use crate::StoreError;
 use serde::{Deserialize, Serialize};
 
 /// The figures drift tracking follows.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Metric {
     /// The mean of a cycle's live friction estimates (mu_s).
@@ -132,7 +132,7 @@ impl Metric {
 }
 
 /// The chart's settings.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Rules {
     /// Cycles in the baseline.
     pub baseline: usize,
@@ -153,7 +153,7 @@ impl Default for Rules {
 }
 
 /// Which rule signalled.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Signal {
     /// The EWMA beyond its control limit.
@@ -163,10 +163,12 @@ pub enum Signal {
 }
 
 /// One alert: a stretch of cycles a rule signalled on.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Alert {
+    /// Station and part preset names.
     pub station: String,
     pub part: String,
+    /// The figure, and the rule that signalled.
     pub metric: Metric,
     pub signal: Signal,
     /// The figure moved up (true) or down.
@@ -186,8 +188,9 @@ pub struct Alert {
 }
 
 /// One figure's chart for a station and part.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Trend {
+    /// The figure (SI units: friction mu_s, gap calibration m, pushes, cycle time s).
     pub metric: Metric,
     /// Cycles that carry the figure.
     pub cycles: usize,
@@ -199,6 +202,7 @@ pub struct Trend {
     pub level: Option<f64>,
     pub lower_limit: Option<f64>,
     pub upper_limit: Option<f64>,
+    /// Every alert the chart raised, oldest first.
     pub alerts: Vec<Alert>,
 }
 
@@ -217,11 +221,14 @@ impl Trend {
 }
 
 /// The charts of one station and part.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct GroupDrift {
+    /// Station and part preset names.
     pub station: String,
     pub part: String,
+    /// Cycles recorded of them.
     pub cycles: usize,
+    /// One chart per figure: friction, gap_calibration, pushes, cycle_time.
     pub trends: Vec<Trend>,
 }
 

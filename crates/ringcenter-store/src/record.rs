@@ -15,13 +15,6 @@ use ringcenter_station::form::FormMap;
 use ringcenter_station::{feedforward, CycleConfig, CycleResult, EventLog};
 use sha2::{Digest, Sha256};
 
-/// The software that writes records: the package version. (The CLI's contract work adds the
-/// git commit in `ringcenter_runner::output::software_version`; this is the one place to point
-/// at it once both are in.)
-pub fn software_version() -> String {
-    format!("ringcenter {}", env!("CARGO_PKG_VERSION"))
-}
-
 /// Longest part serial kept, characters (Q-DAS K0014 holds 40).
 pub const MAX_SERIAL: usize = 40;
 
@@ -248,10 +241,10 @@ pub fn initial_estimate(log: &EventLog) -> Option<(f64, f64, f64)> {
 }
 
 /// The feed-forward record as `ringcenter run` computes it: the final revolution, the probe's
-/// deflection of the part added back with the preset's default presliding range as the
-/// controller's belief, the roller's runout removed, default roundness options.
+/// deflection of the part added back (`runner::output::radius_bias_of`), the roller's runout
+/// removed, default roundness options.
 pub fn feedforward_of(config: &CycleConfig, station: &StationPreset, log: &EventLog) -> Result<Option<feedforward::Feedforward>, String> {
-    let bias = feedforward::probe_deflection(config, station, PartPreset::DEFAULT_PRESLIDING_UM * 1e-6);
+    let bias = ringcenter_runner::output::radius_bias_of(config, station);
     feedforward::record(log, station.probe.roller_radius_mm * 1e-3, bias, &Options::default()).map_err(|e| e.to_string())
 }
 
@@ -416,7 +409,7 @@ impl Prepared {
             cycle_time: r.cycle_time,
             total_time: r.total_time,
             wall_time: c.wall_time,
-            software: software_version(),
+            software: ringcenter_runner::output::software_version().to_string(),
             config_hash: sha256_hex(&config),
             config,
             tolerance: c.config.tolerance,

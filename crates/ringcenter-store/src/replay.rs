@@ -7,7 +7,6 @@
 //! longer read is refused by name instead of replayed differently.
 
 use crate::codec;
-use crate::record::software_version;
 use crate::store::StoredCycle;
 use ringcenter_runner::run_cycle;
 
@@ -59,7 +58,7 @@ pub fn replay(stored: &StoredCycle) -> Result<Replay, String> {
         same_result,
         first_difference,
         recorded_by: stored.row.software.clone(),
-        replayed_by: software_version(),
+        replayed_by: ringcenter_runner::output::software_version().to_string(),
         verdict: out.result.verdict.name().to_string(),
     })
 }

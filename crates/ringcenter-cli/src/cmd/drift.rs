@@ -3,12 +3,13 @@
 //! control limits learnt from a baseline, and the alerts with what to check (docs/records.md).
 
 use super::store_flags::{store_error, DbArg};
-use crate::exit::{bad_input, Outcome};
+use crate::exit::{bad_input, Finished, Outcome};
 use crate::out::outln;
 use clap::Args;
+use ringcenter_runner::output::{SCHEMA_VERSION, SOFTWARE_VERSION};
 use ringcenter_store::drift::{analyse, GroupDrift, Rules, Signal, Trend};
-use ringcenter_store::export::SCHEMA_VERSION;
 use ringcenter_store::Filter;
+use schemars::JsonSchema;
 use serde::Serialize;
 
 /// Trends and drift alerts across recorded cycles.
@@ -25,16 +26,23 @@ pub struct DriftArgs {
     /// Cycles in the baseline the limits are learnt from (10 to 100000; default 30).
     #[arg(long, value_name = "N")]
     pub baseline: Option<usize>,
-    /// Print one JSON object: {"schema_version", "rules", "groups": [...]}.
+    /// Print one JSON object: {"schema_version", "software_version", "rules", "groups": [...]}.
     #[arg(long)]
     pub json: bool,
 }
 
-#[derive(Serialize)]
-struct DriftDocument<'a> {
-    schema_version: u32,
-    rules: Rules,
-    groups: &'a [GroupDrift],
+/// `ringcenter drift --json`.
+#[derive(Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
+pub struct DriftDocument {
+    /// Version of this document's shape (see `ringcenter schema drift`).
+    pub schema_version: u32,
+    /// The software that made the document.
+    pub software_version: String,
+    /// The charts' settings.
+    pub rules: Rules,
+    /// The charts of each station and part.
+    pub groups: Vec<GroupDrift>,
 }
 
 pub fn run(a: DriftArgs) -> Outcome {
@@ -49,8 +57,9 @@ pub fn run(a: DriftArgs) -> Outcome {
     let rows = store.cycles(&Filter { station: a.station.clone(), part: a.part.clone(), ..Filter::default() }).map_err(store_error)?;
     let groups = analyse(&rows, &rules);
     if a.json {
-        outln!("{}", serde_json::to_string(&DriftDocument { schema_version: SCHEMA_VERSION, rules, groups: &groups })?)?;
-        return Ok(0);
+        let doc = DriftDocument { schema_version: SCHEMA_VERSION, software_version: SOFTWARE_VERSION.to_string(), rules, groups };
+        outln!("{}", serde_json::to_string(&doc)?)?;
+        return Ok(Finished::Good);
     }
     outln!(
         "drift in {}: baseline {} cycles, EWMA lambda {}, limits ±{} sigma, run of {} on one side of the median",
@@ -86,7 +95,7 @@ pub fn run(a: DriftArgs) -> Outcome {
             }
         }
     }
-    Ok(0)
+    Ok(Finished::Good)
 }
 
 fn trend_line(t: &Trend, rules: &Rules) -> String {

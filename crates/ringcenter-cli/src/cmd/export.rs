@@ -4,9 +4,8 @@
 //! example of each and the fields.
 
 use super::store_flags::{store_error, DbArg, FilterArgs};
-use crate::exit::Outcome;
+use crate::exit::{io, Finished, Outcome};
 use crate::out::outln;
-use anyhow::Context;
 use clap::{Args, ValueEnum};
 use ringcenter_store::export;
 use std::path::PathBuf;
@@ -47,9 +46,9 @@ pub fn run(a: ExportArgs) -> Outcome {
         Format::Dfq => export::dfq::dfq(&rows, &store.part_descriptions(&rows).map_err(store_error)?),
     };
     match &a.output {
-        Some(path) => std::fs::write(path, text).with_context(|| format!("cannot write the export {}", path.display()))?,
+        Some(path) => std::fs::write(path, text).map_err(|e| io("--output", path, e))?,
         // The text's own line ends (CR LF in a DFQ) stay; outln adds the last LF back.
         None => outln!("{}", text.strip_suffix('\n').unwrap_or(&text))?,
     }
-    Ok(0)
+    Ok(Finished::Good)
 }

@@ -2,11 +2,13 @@
 //! and `--json` give every figure of the line (the same rows `export --format csv` writes).
 
 use super::store_flags::{store_error, DbArg, FilterArgs};
-use crate::exit::Outcome;
+use crate::exit::{Finished, Outcome};
 use crate::out::outln;
 use clap::Args;
-use ringcenter_store::export::{CycleLine, SCHEMA_VERSION};
+use ringcenter_runner::output::{SCHEMA_VERSION, SOFTWARE_VERSION};
+use ringcenter_store::export::CycleLine;
 use ringcenter_store::CycleRow;
+use schemars::JsonSchema;
 use serde::Serialize;
 
 /// List recorded cycles.
@@ -16,7 +18,7 @@ pub struct HistoryArgs {
     pub db: DbArg,
     #[command(flatten)]
     pub filter: FilterArgs,
-    /// Print one JSON object: {"schema_version", "cycles": [...]}.
+    /// Print one JSON object: {"schema_version", "software_version", "cycles": [...]}.
     #[arg(long, conflicts_with = "csv")]
     pub json: bool,
     /// Print CSV with a header line.
@@ -24,10 +26,16 @@ pub struct HistoryArgs {
     pub csv: bool,
 }
 
-#[derive(Serialize)]
-struct HistoryDocument {
-    schema_version: u32,
-    cycles: Vec<CycleLine>,
+/// `ringcenter history --json`.
+#[derive(Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
+pub struct HistoryDocument {
+    /// Version of this document's shape (see `ringcenter schema history`).
+    pub schema_version: u32,
+    /// The software that made the document.
+    pub software_version: String,
+    /// The cycles, oldest first, as `history --csv` and `export --format csv` write them.
+    pub cycles: Vec<CycleLine>,
 }
 
 pub fn run(a: HistoryArgs) -> Outcome {
@@ -35,7 +43,11 @@ pub fn run(a: HistoryArgs) -> Outcome {
     let store = a.db.open()?;
     let rows = store.cycles(&filter).map_err(store_error)?;
     if a.json {
-        let doc = HistoryDocument { schema_version: SCHEMA_VERSION, cycles: rows.iter().map(CycleLine::from).collect() };
+        let doc = HistoryDocument {
+            schema_version: SCHEMA_VERSION,
+            software_version: SOFTWARE_VERSION.to_string(),
+            cycles: rows.iter().map(CycleLine::from).collect(),
+        };
         outln!("{}", serde_json::to_string(&doc)?)?;
     } else if a.csv {
         let mut text = Vec::new();
@@ -44,7 +56,7 @@ pub fn run(a: HistoryArgs) -> Outcome {
     } else {
         print_table(&rows, &store.path().display().to_string())?;
     }
-    Ok(0)
+    Ok(Finished::Good)
 }
 
 /// `2026-12-17T10:31:05.123Z` as `2026-12-17 10:31:05`.

@@ -13,6 +13,7 @@ pub mod roundness;
 mod roundness_report;
 pub mod run;
 mod run_report;
+pub mod schema;
 pub mod show;
 pub mod sim;
 mod store_flags;

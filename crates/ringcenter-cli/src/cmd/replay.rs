@@ -3,7 +3,7 @@
 //! the recorded event stream and result byte for byte. Exit code 0 when it does, 1 when not.
 
 use super::store_flags::{store_error, DbArg};
-use crate::exit::{bad_input, Outcome};
+use crate::exit::{bad_input, Finished, Outcome};
 use crate::out::outln;
 use clap::Args;
 
@@ -30,7 +30,7 @@ pub fn run(a: ReplayArgs) -> Outcome {
             r.replayed_events,
             r.verdict
         )?;
-        return Ok(0);
+        return Ok(Finished::Good);
     }
     outln!(
         "cycle {} did not reproduce: event stream {} ({} recorded, {} replayed), result {}",
@@ -43,5 +43,5 @@ pub fn run(a: ReplayArgs) -> Outcome {
     if let Some((i, was, now)) = &r.first_difference {
         outln!("first difference at event {i}:\n  recorded {was}\n  replayed {now}")?;
     }
-    Ok(1)
+    Ok(Finished::Negative)
 }

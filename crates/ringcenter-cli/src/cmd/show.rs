@@ -4,9 +4,8 @@
 
 use super::history::short_time;
 use super::store_flags::{store_error, DbArg};
-use crate::exit::{bad_input, Outcome};
+use crate::exit::{bad_input, io, Finished, Outcome};
 use crate::out::outln;
-use anyhow::Context;
 use clap::Args;
 use ringcenter_store::StoredCycle;
 use std::path::PathBuf;
@@ -30,13 +29,13 @@ pub fn run(a: ShowArgs) -> Outcome {
         let (spec, out) = c
             .run()
             .ok_or_else(|| bad_input(format!("cycle {} ran on a real station: its report needs the run report of a station cycle, not built yet", c.row.id)))?;
-        std::fs::write(path, super::run_report::render(&spec, &out)).with_context(|| format!("cannot write the report {}", path.display()))?;
+        std::fs::write(path, super::run_report::render(&spec, &out)).map_err(|e| io("--report", path, e))?;
     }
     print(&c)?;
     if let Some(path) = &a.report {
         outln!("report written to {}", path.display())?;
     }
-    Ok(0)
+    Ok(Finished::Good)
 }
 
 fn um(v: Option<f64>) -> String {

@@ -2,7 +2,7 @@
 //! platform's data directory), the cycle filters, opening the store with a clear error, and
 //! recording a cycle run on the twin.
 
-use crate::exit::bad_input;
+use crate::exit::{bad_input, fault};
 use crate::out::outln;
 use clap::Args;
 use ringcenter_runner::run::{RunOutcome, RunSpec};
@@ -75,11 +75,12 @@ impl FilterArgs {
 }
 
 /// A store error for the command line: what the user can mend (a missing store, an unknown
-/// id, a bad value) is bad input; a failing or full store stops the job.
+/// id, a bad value) is bad input (exit 2); a failing or full store is a fault that stopped the
+/// job (exit 3).
 pub fn store_error(e: StoreError) -> anyhow::Error {
     match e {
         StoreError::Missing { .. } | StoreError::NoSuchCycle { .. } | StoreError::Input(_) => bad_input(e.to_string()),
-        other => anyhow::Error::new(other),
+        other => fault(other.to_string()),
     }
 }
 

@@ -13,8 +13,8 @@ use crate::store::CycleRow;
 use ringcenter_station::policy::verdict::Evaluation;
 use serde::{Deserialize, Serialize};
 
-/// OPC 40001-101's ResultEvaluationEnum.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+/// OPC 40001-101's ResultEvaluationEnum: Undefined 0, OK 1, NotOK 2, NotDecidable 3.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 pub enum ResultEvaluation {
     Undefined,
     #[serde(rename = "OK")]
@@ -35,21 +35,23 @@ impl From<Evaluation> for ResultEvaluation {
 }
 
 /// OPC 40001-101's ProcessingTimesDataType (UTC, RFC 3339).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "PascalCase")]
 pub struct ProcessingTimes {
+    /// The cycle's start and end, wall clock.
     pub start_time: String,
     pub end_time: String,
 }
 
 /// OPC 40001-101's ResultMetaDataType, the fields that fit a centering cycle.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "PascalCase")]
 pub struct ResultMetaData {
     /// The cycle's id (system-wide unique).
     pub result_id: String,
     /// The result of a cycle on the digital twin.
     pub is_simulated: bool,
+    /// Always false: a cycle's result is whole.
     pub is_partial: bool,
     /// 1 Completed (the cycle reached a verdict), 4 Failed (a fault stopped it).
     pub result_state: i32,
@@ -62,47 +64,58 @@ pub struct ResultMetaData {
     /// When the result was created: the cycle's end, UTC.
     pub creation_time: String,
     pub processing_times: ProcessingTimes,
+    /// The cycle's verdict.
     pub result_evaluation: ResultEvaluation,
     /// The policy rule or the fault that decided the verdict.
     pub result_evaluation_details: String,
     /// Ours: the station preset and the software that recorded the cycle.
     pub station: String,
+    /// Ours: the software that recorded the cycle.
     pub software: String,
 }
 
 /// OPC 40210's CharacteristicType, as values.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "PascalCase")]
 pub struct CharacteristicResult {
+    /// final_eccentricity, ront_lsc, mmc_radius, cycle_time or push_count.
     pub characteristic_identifier: String,
     /// Ours: what the characteristic is.
     pub description: String,
+    /// The value, in `EngineeringUnits`; null without one.
     pub result_value: Option<f64>,
     /// The unit of the value and limits (the AnalogUnitType's EngineeringUnits, as its display
     /// text: mm, s, or empty for a count).
     pub engineering_units: String,
+    /// Nominal value and tolerance limits, where there are ones.
     pub nominal: Option<f64>,
     pub lower_tolerance_limit: Option<f64>,
     pub upper_tolerance_limit: Option<f64>,
     /// Against the limits; the final eccentricity carries the cycle's verdict, which weighs its
     /// uncertainty (ISO 14253-1). Undefined without a value or an upper limit.
     pub result_evaluation: ResultEvaluation,
+    /// A value of a cycle that reached its verdict without a fault.
     pub is_valid: bool,
 }
 
 /// OPC 40001-101's ResultDataType: the meta data and the content.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "PascalCase")]
 pub struct CycleResultObject {
     pub result_meta_data: ResultMetaData,
+    /// The cycle's five characteristics (docs/records.md).
     pub result_content: Vec<CharacteristicResult>,
 }
 
 /// `ringcenter export --format json`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct ResultsDocument {
+    /// Version of this document's shape (see `ringcenter schema export`).
     pub schema_version: u32,
+    /// The software that made the document.
     pub software_version: String,
+    /// One result per cycle, oldest first.
     pub results: Vec<CycleResultObject>,
 }
 
@@ -153,5 +166,9 @@ pub fn result_object(r: &CycleRow) -> CycleResultObject {
 }
 
 pub fn document(rows: &[CycleRow]) -> ResultsDocument {
-    ResultsDocument { schema_version: SCHEMA_VERSION, software_version: crate::software_version(), results: rows.iter().map(result_object).collect() }
+    ResultsDocument {
+        schema_version: SCHEMA_VERSION,
+        software_version: ringcenter_runner::output::software_version().to_string(),
+        results: rows.iter().map(result_object).collect(),
+    }
 }

@@ -9,19 +9,24 @@ pub mod json;
 use crate::store::CycleRow;
 use serde::{Deserialize, Serialize};
 
-/// Version of the shape of the JSON documents (`history --json`, `export --format json`, `drift
-/// --json`). Raised when a key is removed, renamed or changes meaning; keys may be added.
-pub const SCHEMA_VERSION: u32 = 1;
+/// Version of the JSON documents' shape, the CLI's one (`ringcenter_runner::output`).
+pub use ringcenter_runner::output::SCHEMA_VERSION;
 
-/// One cycle as a line of a table: units in the names, empty where there is no value.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// One cycle as a line of a table: units in the names, empty (null) where there is no value.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct CycleLine {
+    /// The cycle's id (26 characters, sorting as the cycles ended).
     pub id: String,
+    /// Station and part preset names.
     pub station: String,
     pub part: String,
+    /// The part's serial number, if the line gave one.
     pub serial: Option<String>,
+    /// Wall clock at the start and end, UTC (RFC 3339).
     pub started_utc: String,
     pub ended_utc: String,
+    /// ok, not_ok or not_decidable; the rule or fault that decided; the fault's name.
     pub verdict: String,
     pub decided_by: String,
     pub fault: Option<String>,
@@ -40,11 +45,14 @@ pub struct CycleLine {
     /// Mean live friction estimate; the adaptation's offset P after the last judged push.
     pub friction_mu_static: Option<f64>,
     pub adaptation_p_um: Option<f64>,
+    /// The configuration's tolerance.
     pub tolerance_um: f64,
+    /// A cycle on the twin, and its seed.
     pub simulated: bool,
     pub seed: Option<u64>,
     /// The twin's true final offset (simulated cycles).
     pub final_offset_true_um: Option<f64>,
+    /// The software that recorded it, and the SHA-256 of its configuration.
     pub software: String,
     pub config_hash: String,
 }
