@@ -23,6 +23,6 @@ pub mod utc;
 
 pub use error::StoreError;
 pub use id::CycleId;
-pub use record::{NewCycle, Prepared, PushRow, Simulation};
+pub use record::{NewCycle, Plausibility, Prepared, PushRow, Simulation};
 pub use schema::VERSION as SCHEMA_VERSION;
 pub use store::{default_path, CycleRow, Filter, Store, StoredCycle, StoredSimulation, DEFAULT_FILE};

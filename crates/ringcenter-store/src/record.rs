@@ -9,6 +9,7 @@ use ringcenter_core::roundness::Options;
 use ringcenter_presets::{PartPreset, StationPreset};
 use ringcenter_runner::{PushTruth, RunOutcome, RunSpec, SafetyRecord};
 use ringcenter_sim::{Injection, Oracle};
+use ringcenter_station::cycle::plausibility::Margins;
 use ringcenter_station::events::Event;
 use ringcenter_station::executor::ExecutorStats;
 use ringcenter_station::form::FormMap;
@@ -37,6 +38,7 @@ pub struct NewCycle<'a> {
     pub log: &'a EventLog,
     pub form: &'a FormMap,
     pub executor: &'a ExecutorStats,
+    pub plausibility: Plausibility,
     /// The part's serial number, if the line gives one.
     pub serial: Option<&'a str>,
     /// Wall clock when the cycle ended, ms since 1970 UTC; it started `wall_time` s before.
@@ -44,6 +46,14 @@ pub struct NewCycle<'a> {
     pub wall_time: f64,
     /// The twin's truth and what placed the part, for a simulated cycle.
     pub simulation: Option<Simulation<'a>>,
+}
+
+/// How close a cycle's readings came to each plausibility bound (1 would have tripped) and how
+/// many probe readings it rejected as spikes.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+pub struct Plausibility {
+    pub margins: Margins,
+    pub probe_spikes: u32,
 }
 
 /// A simulated cycle's inputs and truth: what `replay` needs and what reports set beside the
@@ -74,6 +84,7 @@ impl<'a> NewCycle<'a> {
             log: &out.log,
             form: &out.form,
             executor: &out.executor,
+            plausibility: Plausibility { margins: out.plausibility, probe_spikes: out.probe_spikes },
             serial,
             ended,
             wall_time: out.wall_time,
@@ -345,6 +356,7 @@ pub struct Prepared {
     pub(crate) result: Vec<u8>,
     pub(crate) form: Vec<u8>,
     pub(crate) executor: Vec<u8>,
+    pub(crate) plausibility: Vec<u8>,
     pub(crate) push_rows: Vec<PushRow>,
     pub(crate) phases: Vec<(f64, String)>,
     pub(crate) feedforward: Option<FeedforwardRows>,
@@ -428,6 +440,7 @@ impl Prepared {
             result: codec::to_cbor(r)?,
             form: codec::to_cbor(c.form)?,
             executor: codec::to_cbor(c.executor)?,
+            plausibility: codec::to_cbor(&c.plausibility)?,
             push_rows: push_rows(c.log),
             phases: phases(c.log),
             feedforward: feedforward_rows(feedforward_of(c.config, c.station, c.log)),

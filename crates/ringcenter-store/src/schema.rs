@@ -6,10 +6,10 @@
 use rusqlite::{Connection, Transaction};
 
 /// The schema version this software writes.
-pub const VERSION: i64 = 2;
+pub const VERSION: i64 = 3;
 
 /// Migration `k` brings version `k` to `k + 1`.
-const MIGRATIONS: [&str; VERSION as usize] = [V1, V2];
+const MIGRATIONS: [&str; VERSION as usize] = [V1, V2, V3];
 
 /// Version 1: one record per cycle, as the issue that built the store listed it.
 const V1: &str = "
@@ -186,6 +186,11 @@ const V2: &str = concat!(
     ";
      CREATE INDEX cycles_by_station_part ON cycles (station, part, id);"
 );
+
+/// Version 3: how close the cycle's readings came to each plausibility bound and how many probe
+/// readings it rejected (CBOR of `record::Plausibility`). The cycles kept before have none:
+/// their readings were not checked against these bounds when they ran.
+const V3: &str = "ALTER TABLE cycles ADD COLUMN plausibility BLOB;";
 
 /// Fills in the drift figures of cycle `?1` once its pushes are written.
 pub const DRIFT_FIGURES: &str = concat!("UPDATE cycles SET ", drift_figures!(), " WHERE id = ?1");

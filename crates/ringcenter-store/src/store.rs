@@ -5,7 +5,7 @@
 use crate::codec;
 use crate::error::StoreError;
 use crate::id::CycleId;
-use crate::record::{NewCycle, Prepared, PushRow};
+use crate::record::{NewCycle, Plausibility, Prepared, PushRow};
 use crate::schema;
 use crate::utc::{self, UnixMs};
 use ringcenter_presets::{PartPreset, StationPreset};
@@ -318,14 +318,14 @@ impl Store {
         let cid = CycleId::parse(id).map_err(StoreError::Input)?.to_string();
         let rec = |detail: String| StoreError::Record { path: self.path.clone(), id: cid.clone(), detail };
         let row = self.load_row(&cid)?;
-        type Blobs = (String, String, Vec<u8>, Vec<u8>, Vec<u8>, Vec<u8>);
-        let (station_toml, part_toml, config, result, form, executor): Blobs = self
+        type Blobs = (String, String, Vec<u8>, Vec<u8>, Vec<u8>, Vec<u8>, Option<Vec<u8>>);
+        let (station_toml, part_toml, config, result, form, executor, plausibility): Blobs = self
             .conn
             .query_row(
-                "SELECT s.toml, p.toml, c.config, c.result, c.form, c.executor FROM cycles c
+                "SELECT s.toml, p.toml, c.config, c.result, c.form, c.executor, c.plausibility FROM cycles c
                  JOIN presets s ON s.hash = c.station_preset JOIN presets p ON p.hash = c.part_preset WHERE c.id = ?1",
                 [&cid],
-                |r| Ok((r.get(0)?, r.get(1)?, r.get(2)?, r.get(3)?, r.get(4)?, r.get(5)?)),
+                |r| Ok((r.get(0)?, r.get(1)?, r.get(2)?, r.get(3)?, r.get(4)?, r.get(5)?, r.get(6)?)),
             )
             .map_err(|e| self.err(e))?;
         let (encoding, raw_bytes, data): (String, i64, Vec<u8>) = self
@@ -351,6 +351,7 @@ impl Store {
             log: codec::from_cbor(&events_cbor, "event stream").map_err(rec)?,
             form: codec::from_cbor(&form, "form map").map_err(rec)?,
             executor: codec::from_cbor(&executor, "executor figures").map_err(rec)?,
+            plausibility: plausibility.map(|b| codec::from_cbor(&b, "plausibility figures")).transpose().map_err(rec)?,
             events_cbor,
             pushes,
             phases,
@@ -510,9 +511,9 @@ fn write(tx: &rusqlite::Transaction, p: &Prepared) -> rusqlite::Result<CycleId> 
         "INSERT INTO cycles (id, station, station_preset, part, part_preset, part_serial, started_utc, ended_utc, cycle_time_s,
          total_time_s, wall_time_s, software, config_hash, config, tolerance_m, part_radius_m, timeout_s, max_pushes, simulated, seed,
          verdict, decided_by, fault, initial_offset_m, initial_direction_rad, initial_offset_std_m, final_offset_m, final_direction_rad,
-         final_offset_u_m, pushes, result, form, executor)
+         final_offset_u_m, pushes, result, form, executor, plausibility)
          VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22, ?23, ?24, ?25,
-                 ?26, ?27, ?28, ?29, ?30, ?31, ?32, ?33)",
+                 ?26, ?27, ?28, ?29, ?30, ?31, ?32, ?33, ?34)",
     )?
     .execute(params![
         ids,
@@ -548,6 +549,7 @@ fn write(tx: &rusqlite::Transaction, p: &Prepared) -> rusqlite::Result<CycleId> 
         p.result,
         p.form,
         p.executor,
+        p.plausibility,
     ])?;
     let mut push = tx.prepare_cached(
         "INSERT INTO pushes VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22,
@@ -663,6 +665,8 @@ pub struct StoredCycle {
     pub events_cbor: Vec<u8>,
     pub form: FormMap,
     pub executor: ExecutorStats,
+    /// None for a cycle kept before schema version 3.
+    pub plausibility: Option<Plausibility>,
     pub pushes: Vec<PushRow>,
     pub phases: Vec<(f64, String)>,
     pub simulation: Option<StoredSimulation>,
@@ -693,6 +697,10 @@ impl StoredCycle {
             form: self.form.clone(),
             wall_time: self.row.wall_time,
             executor: self.executor,
+            // Not recorded before schema version 3: zeros there stand for "not recorded" (a
+            // replay computes them again).
+            plausibility: self.plausibility.unwrap_or_default().margins,
+            probe_spikes: self.plausibility.unwrap_or_default().probe_spikes,
             safety: s.safety.clone(),
         };
         Some((spec, out))

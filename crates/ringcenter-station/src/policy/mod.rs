@@ -61,8 +61,6 @@ pub enum Rule {
     WaitSpindleSettling,
     /// [`when`]: turn as fast as the new offset allows (centrifugal limit, follower's reach).
     SpindleFasterAsOffsetFalls,
-    /// [`when`]: a heavy part's fine pushes turn the table slower.
-    SpindleSlowerIntoFineRegime,
     /// [`endgame`]: the energy-balance push toward the axis (thesis eq. 5.18-5.25).
     PushTowardCentre,
     /// [`endgame`]: an offset below the smallest breakaway move is overshot on purpose to an
@@ -104,7 +102,6 @@ impl Rule {
             Rule::WaitPreciseModelBeforeQuantum => "wait_precise_model_before_quantum",
             Rule::WaitSpindleSettling => "wait_spindle_settling",
             Rule::SpindleFasterAsOffsetFalls => "spindle_faster_as_offset_falls",
-            Rule::SpindleSlowerIntoFineRegime => "spindle_slower_into_fine_regime",
             Rule::PushTowardCentre => "push_toward_centre",
             Rule::PushDetourBelowSmallestMove => "push_detour_below_smallest_move",
             Rule::PushQuantumOblique => "push_quantum_oblique",
@@ -132,13 +129,8 @@ pub struct Memory {
     pub pushes: usize,
     /// The smallest move a breakaway makes, as learnt (see `CycleConfig::min_move`).
     pub min_move: Option<f64>,
-    /// The heavy part's stick-slip quantum as learnt, m: the planner model's first guess (scaled
-    /// with the friction estimates) until a quantum push is seen, then the median of the
-    /// sightings.
-    pub quantum: Option<f64>,
-    /// Every quantum push's move that looked like one quantum, sorted: the median, so one
-    /// move that was not a quantum (a partial slip judged as one) cannot drag every later plan
-    /// off, as a running mean did (one cycle's fell to 18 um from 35).
+    /// Every quantum push's move that was one quantum, sorted: the largest is the quantum
+    /// (`endgame::quantum`).
     pub quantum_seen: Vec<f64>,
     /// What the quantum pushes' moves taught their travel: a factor on it while no push has
     /// broken the part loose, and quanta added past the breakaway compression after a partial
@@ -168,7 +160,6 @@ impl Memory {
         Memory {
             pushes: 0,
             min_move: cfg.min_move,
-            quantum: cfg.quantum.map(|q| q.initial),
             quantum_seen: Vec::with_capacity(cfg.max_pushes),
             quantum_travel_factor: 1.0,
             quantum_travel_shift: 0.0,
@@ -353,7 +344,6 @@ pub(crate) mod tests {
             Rule::WaitPreciseModelBeforeQuantum,
             Rule::WaitSpindleSettling,
             Rule::SpindleFasterAsOffsetFalls,
-            Rule::SpindleSlowerIntoFineRegime,
             Rule::PushTowardCentre,
             Rule::PushDetourBelowSmallestMove,
             Rule::PushQuantumOblique,
