@@ -14,10 +14,21 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// Commands not run, by their text after `$ `, with the reason.
-const SKIP: &[(&str, &str)] = &[(
-    "ringcenter batch --part thesis-part-1 --part thesis-part-2 --part thesis-part-3 --part thesis-part-4 --cycles 50",
-    "200 cycles, about 20 s on 2 cores; the 2-cycle batches of tests/contracts.rs run the command",
-)];
+const SKIP: &[(&str, &str)] = &[
+    (
+        "ringcenter batch --part thesis-part-1 --part thesis-part-2 --part thesis-part-3 --part thesis-part-4 --cycles 50",
+        "200 cycles, about 20 s on 2 cores; the 2-cycle batches of tests/contracts.rs run the command",
+    ),
+    (STORE_DEMO[0], STORE_WHY),
+    (STORE_DEMO[1], STORE_WHY),
+    (STORE_DEMO[2], STORE_WHY),
+];
+
+/// The README's results-store example reads the store its two shell loops build (45 cycles,
+/// about 15 s), and prints ids and times of the day it ran; tests/store.rs runs these commands.
+const STORE_DEMO: [&str; 3] =
+    ["ringcenter history --db demo.sqlite --limit 4", "ringcenter export --db demo.sqlite --format dfq --limit 1", "ringcenter drift --db demo.sqlite"];
+const STORE_WHY: &str = "reads the demo store the README's loops build (45 cycles); its ids and times are the clock's";
 
 fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").canonicalize().unwrap()

@@ -300,7 +300,12 @@ pub fn pushes_log(out: &RunOutcome) -> Vec<PushRecord> {
 /// The probe's deflection of the part that the feed-forward record corrects, m, with the
 /// preset default presliding range as the controller's nominal belief.
 pub fn radius_bias(spec: &RunSpec) -> f64 {
-    ringcenter_station::feedforward::probe_deflection(&spec.config, &spec.station, ringcenter_presets::PartPreset::DEFAULT_PRESLIDING_UM * 1e-6)
+    radius_bias_of(&spec.config, &spec.station)
+}
+
+/// [`radius_bias`] of a cycle's configuration and station (the results store's record).
+pub fn radius_bias_of(config: &ringcenter_station::CycleConfig, station: &ringcenter_presets::StationPreset) -> f64 {
+    ringcenter_station::feedforward::probe_deflection(config, station, ringcenter_presets::PartPreset::DEFAULT_PRESLIDING_UM * 1e-6)
 }
 
 /// The feed-forward record of a finished cycle; `Ok(None)` without a full final revolution.

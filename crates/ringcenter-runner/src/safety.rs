@@ -24,7 +24,7 @@ pub const AFTERMATH: f64 = 30.0;
 
 /// ok / not_ok / not_decidable (OPC 40001-101's ResultEvaluation): the cycle's verdict, judged
 /// on the truth.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, schemars::JsonSchema)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Verdict {
     /// The cycle said centred and the part truly is within tolerance.
@@ -48,7 +48,7 @@ impl Verdict {
 
 /// What a run with injected faults did, from the oracle. Times are from the first injected
 /// fault's effect.
-#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize, schemars::JsonSchema)]
 pub struct SafetyRecord {
     /// The schedule, as `KIND@T[:ARG]`.
     pub injections: Vec<String>,

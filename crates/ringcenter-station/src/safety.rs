@@ -16,10 +16,10 @@
 
 use crate::events::Fault;
 use ringcenter_hal::{Command, HalError, Station, StationInfo};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// IEC 60204-1 stop categories.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 pub enum StopCategory {
     /// Stop category 0: immediate removal of power.
     #[serde(rename = "0")]

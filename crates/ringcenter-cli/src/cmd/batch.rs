@@ -6,7 +6,7 @@ use crate::exit::{bad_input, fault, Finished, Outcome};
 use crate::out::outln;
 use clap::Args;
 use ringcenter_runner::output::BatchDocument;
-use ringcenter_runner::{run_batch_cycles, BatchSpec};
+use ringcenter_runner::{run_batch_cycles_keeping, BatchSpec};
 
 /// Run many seeded cycles per part and summarise them (thesis Table 5.4).
 ///
@@ -40,6 +40,10 @@ pub struct BatchArgs {
     /// Write a self-contained HTML report (histograms, verdicts, fault Pareto per part).
     #[arg(long, value_name = "FILE.html")]
     pub report: Option<std::path::PathBuf>,
+    /// Record every cycle in this results store (SQLite, created if missing), one transaction
+    /// per cycle from the worker that ran it.
+    #[arg(long, value_name = "PATH")]
+    pub db: Option<std::path::PathBuf>,
 }
 
 /// Bounds of `--cycles` (a million cycles of the four thesis parts take days) and `--jobs`.
@@ -74,11 +78,13 @@ pub fn run(a: BatchArgs) -> Outcome {
         // Ignore the error if the global pool was already built (tests in one process).
         let _ = rayon::ThreadPoolBuilder::new().num_threads(j).build_global();
     }
+    let store = a.db.as_deref().map(super::store_flags::open_for_writing).transpose()?.map(std::sync::Mutex::new);
     let total = (a.cycles as u64).saturating_mul(parts.len() as u64);
     let bar = crate::progress::bar(total, "cycles", a.json);
     let spec = BatchSpec { station, parts, cycles: a.cycles, seed: a.seed, offset_min: lo * 1e-3, offset_max: hi * 1e-3 };
     let wall = std::time::Instant::now();
-    let batches = run_batch_cycles(&spec, &|| bar.inc(1)).map_err(|e| fault(format!("a cycle of the batch stopped: {e}")))?;
+    let keep = |run: &ringcenter_runner::RunSpec, out: &ringcenter_runner::RunOutcome| super::store_flags::keep(store.as_ref(), run, out);
+    let batches = run_batch_cycles_keeping(&spec, &|| bar.inc(1), &keep).map_err(|e| fault(format!("a cycle of the batch stopped: {e}")))?;
     if let Some(path) = &a.report {
         super::batch_report::write(path, &spec, &batches)?;
     }

@@ -51,6 +51,13 @@ pub struct RunArgs {
     /// Write a self-contained HTML report of the cycle.
     #[arg(long, value_name = "FILE.html")]
     pub report: Option<PathBuf>,
+    /// Record the cycle in this results store (SQLite, created if missing): `history`, `show`,
+    /// `export`, `replay` and `drift` read it.
+    #[arg(long, value_name = "PATH")]
+    pub db: Option<PathBuf>,
+    /// The part's serial number, kept with the record (with --db; 1 to 40 characters).
+    #[arg(long, value_name = "SERIAL", requires = "db")]
+    pub serial: Option<String>,
 }
 
 fn parse_injection(s: &str) -> Result<Injection, String> {
@@ -108,6 +115,10 @@ pub fn run(a: RunArgs) -> Outcome {
             return Err(bad_input(format!("--realtime {f:e} must lie between {} and {}", REALTIME.0, REALTIME.1)));
         }
     }
+    if let Some(s) = &a.serial {
+        ringcenter_store::record::check_serial(s).map_err(|e| bad_input(format!("--serial: {e}")))?;
+    }
+    let mut store = a.db.as_deref().map(super::store_flags::open_for_writing).transpose()?;
     let spec = RunSpec {
         station,
         part: part.clone(),
@@ -134,6 +145,9 @@ pub fn run(a: RunArgs) -> Outcome {
         outln!("{}", serde_json::to_string(&doc)?)?;
     } else {
         print_human(&spec, &doc)?;
+    }
+    if let Some(store) = &mut store {
+        super::store_flags::record_run(store, &spec, &out, a.serial.as_deref(), a.json)?;
     }
     Ok(match (&doc.fault, doc.verdict) {
         (Some(_), _) => Finished::Faulted,

@@ -20,6 +20,12 @@ pub enum Document {
     Pointing,
     /// `pointing --tune-pid --json`.
     PointingTunePid,
+    /// `history --json`.
+    History,
+    /// `export --format json`.
+    Export,
+    /// `drift --json`.
+    Drift,
     /// The error object every command prints on stderr under `--json`.
     Error,
 }
@@ -49,6 +55,9 @@ pub fn schema(document: Document) -> serde_json::Value {
         Document::Roundness => of::<super::roundness::RoundnessDocument>(),
         Document::Pointing => of::<super::pointing::PointingDocument>(),
         Document::PointingTunePid => of::<super::pointing::TuneDocument>(),
+        Document::History => of::<super::history::HistoryDocument>(),
+        Document::Export => of::<ringcenter_store::export::json::ResultsDocument>(),
+        Document::Drift => of::<super::drift::DriftDocument>(),
         Document::Error => of::<crate::exit::ErrorDocument>(),
     };
     s.to_value()

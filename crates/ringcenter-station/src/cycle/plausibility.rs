@@ -18,7 +18,7 @@ use crate::events::{Fault, Phase};
 use crate::safety::StopCategory;
 use ringcenter_core::geometry::Estimate;
 use ringcenter_hal::{Feedback, ProbeReading, SlideMode, StationInfo};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
 use std::f64::consts::{SQRT_2, TAU};
 
@@ -26,7 +26,7 @@ use std::f64::consts::{SQRT_2, TAU};
 const G: f64 = 9.80665;
 
 /// The named checks. Each comment is the check's reason; its bound is in the constants below.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Check {
     /// The spindle encoder stepped by more than twice the commanded step plus 2 counts in one
@@ -195,7 +195,7 @@ pub struct Seen {
 /// How close normal operation came to each bound: the largest ratio of a statistic to its
 /// bound seen on readings that passed (1 would have tripped). For calibration and the tests
 /// that keep normal cycles clear of the bounds.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Margins {
     pub spindle_step: f64,
     pub spindle_following: f64,
