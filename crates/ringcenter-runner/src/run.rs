@@ -3,10 +3,12 @@
 use crate::safety::{SafetyRecord, SafetyWatch};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use ringcenter_hal::VirtualTime;
 use ringcenter_presets::{PartPreset, StationPreset};
 use ringcenter_sim::{FaultInjector, Injection, Oracle, SimOptions, SimStation};
 use ringcenter_station::events::Event;
 use ringcenter_station::executor::{run_virtual, ExecutorStats, Pacing};
+use ringcenter_station::executor_rt::{run_rt, RtOptions, RtRun, TargetEnds};
 use ringcenter_station::form::FormMap;
 use ringcenter_station::{Cycle, CycleConfig, CycleResult, EventLog};
 use serde::Serialize;
@@ -78,64 +80,115 @@ pub fn random_offset(seed: u64, min: f64, max: f64) -> (f64, f64) {
 }
 
 pub fn run_cycle(spec: &RunSpec) -> Result<RunOutcome, String> {
+    let (mut sim, mut cycle) = place(spec)?;
+    let mut truth = Truth::new(spec, &sim);
+    let wall = std::time::Instant::now();
+    let run = run_virtual(&mut sim, &mut cycle, spec.pacing, |s, events| truth.observe(s, events), |_| {}).map_err(|e| e.to_string())?;
+    truth.outcome(spec, sim, &cycle, run.result, run.stats, wall.elapsed().as_secs_f64())
+}
+
+/// One cycle on the twin on the real-time executor: the twin stepped by the servo thread,
+/// paced at `opts.speed` times real time, the host reading `target`'s other ends while it runs.
+/// The outcome is the virtual run's, with the real-time run's own account beside it.
+pub fn run_cycle_rt(spec: &RunSpec, opts: RtOptions, target: TargetEnds) -> Result<(RunOutcome, RtRun), String> {
+    let (mut sim, mut cycle) = place(spec)?;
+    let mut truth = Truth::new(spec, &sim);
+    let wall = std::time::Instant::now();
+    let t0 = sim.time();
+    let plant = |s: &mut FaultInjector<SimStation>, t: f64| s.advance_to(t0 + t);
+    let run = run_rt(&mut sim, &mut cycle, opts, plant, |s, events| truth.observe(s, events), target).map_err(|e| e.to_string())?;
+    let out = truth.outcome(spec, sim, &cycle, run.result.clone(), run.stats, wall.elapsed().as_secs_f64())?;
+    Ok((out, run))
+}
+
+/// The twin with the part placed as `spec` says, behind the fault schedule (empty: everything
+/// passes), and the cycle for it.
+fn place(spec: &RunSpec) -> Result<(FaultInjector<SimStation>, Cycle), String> {
     let truth = spec.true_part.as_ref().unwrap_or(&spec.part);
     let opt = SimOptions { seed: spec.seed, part_centre: [spec.offset * spec.direction.cos(), spec.offset * spec.direction.sin()], ..SimOptions::default() };
-    // An empty schedule lets everything through: one path for clean and faulted runs.
-    let mut sim = FaultInjector::new(SimStation::new(&spec.station, truth, &opt), &spec.injections);
+    let sim = FaultInjector::new(SimStation::new(&spec.station, truth, &opt), &spec.injections);
     let info = ringcenter_hal::Station::info(&sim).clone();
-    let mut cycle = Cycle::new(spec.config.clone(), info)?;
-    let initial = sim.inner().oracle();
-    let wall = std::time::Instant::now();
-    // Take the truth at the tick each push starts and at the tick the cycle judges it.
-    let mut pushes: Vec<PushTruth> = Vec::new();
-    let mut started: Vec<(usize, [f64; 2])> = Vec::new();
-    let mut aims: Vec<(usize, f64)> = Vec::new();
-    let mut watch = (!spec.injections.is_empty()).then(SafetyWatch::new);
-    let observer = |s: &FaultInjector<SimStation>, events: &[ringcenter_station::Timed]| {
+    let cycle = Cycle::new(spec.config.clone(), info)?;
+    Ok((sim, cycle))
+}
+
+/// What the runner records from the oracle beside the event stream, tick by tick: the truth
+/// at the tick each push starts and at the tick the cycle judges it, and with injections what
+/// a safety reviewer asks.
+struct Truth {
+    initial: Oracle,
+    pushes: Vec<PushTruth>,
+    started: Vec<(usize, [f64; 2])>,
+    aims: Vec<(usize, f64)>,
+    watch: Option<SafetyWatch>,
+}
+
+impl Truth {
+    fn new(spec: &RunSpec, sim: &FaultInjector<SimStation>) -> Truth {
+        Truth {
+            initial: sim.inner().oracle(),
+            pushes: Vec::new(),
+            started: Vec::new(),
+            aims: Vec::new(),
+            watch: (!spec.injections.is_empty()).then(SafetyWatch::new),
+        }
+    }
+
+    fn observe(&mut self, s: &FaultInjector<SimStation>, events: &[ringcenter_station::Timed]) {
         let o = s.inner().oracle();
         for e in events {
             match &e.event {
-                Event::PushPlanned(p) => aims.push((p.number, p.aim_off_axis)),
-                Event::PushStarted { number } => started.push((*number, o.part_centre)),
+                Event::PushPlanned(p) => self.aims.push((p.number, p.aim_off_axis)),
+                Event::PushStarted { number } => self.started.push((*number, o.part_centre)),
                 Event::PushJudged { number, .. } => {
-                    if let Some(i) = started.iter().position(|(n, _)| n == number) {
-                        let (_, before) = started.remove(i);
-                        pushes.push(truth_of(*number, before, o.part_centre, aim_of(&aims, *number)));
+                    if let Some(i) = self.started.iter().position(|(n, _)| n == number) {
+                        let (_, before) = self.started.remove(i);
+                        self.pushes.push(truth_of(*number, before, o.part_centre, aim_of(&self.aims, *number)));
                     }
                 }
                 _ => {}
             }
         }
-        if let Some(w) = &mut watch {
+        if let Some(w) = &mut self.watch {
             w.observe(&o, s.first_effect(), events);
         }
-    };
-    let run = run_virtual(&mut sim, &mut cycle, spec.pacing, observer, |_| {}).map_err(|e| e.to_string())?;
-    let safety = match watch {
-        None => None,
-        // The drives go on after the controller stops: watch the twin until the axes rest.
-        Some(mut w) => {
-            w.aftermath(&mut sim)?;
-            Some(w.record(&spec.injections, &run.result, &spec.config, spec.station.safety.watchdog_ms * 1e-3, sim.inner().oracle().offset()))
-        }
-    };
-    let last = sim.inner().oracle();
-    // Pushes the cycle never judged (it ended first) are judged on the final truth.
-    for (n, before) in started {
-        pushes.push(truth_of(n, before, last.part_centre, aim_of(&aims, n)));
     }
-    pushes.sort_by_key(|p| p.number);
-    Ok(RunOutcome {
-        result: run.result,
-        log: cycle.log().clone(),
-        pushes,
-        initial,
-        last,
-        form: cycle.form().clone(),
-        wall_time: wall.elapsed().as_secs_f64(),
-        executor: run.stats,
-        safety,
-    })
+
+    fn outcome(
+        mut self,
+        spec: &RunSpec,
+        mut sim: FaultInjector<SimStation>,
+        cycle: &Cycle,
+        result: CycleResult,
+        executor: ExecutorStats,
+        wall_time: f64,
+    ) -> Result<RunOutcome, String> {
+        let safety = match self.watch.take() {
+            None => None,
+            // The drives go on after the controller stops: watch the twin until the axes rest.
+            Some(mut w) => {
+                w.aftermath(&mut sim)?;
+                Some(w.record(&spec.injections, &result, &spec.config, spec.station.safety.watchdog_ms * 1e-3, sim.inner().oracle().offset()))
+            }
+        };
+        let last = sim.inner().oracle();
+        // Pushes the cycle never judged (it ended first) are judged on the final truth.
+        for (n, before) in std::mem::take(&mut self.started) {
+            self.pushes.push(truth_of(n, before, last.part_centre, aim_of(&self.aims, n)));
+        }
+        self.pushes.sort_by_key(|p| p.number);
+        Ok(RunOutcome {
+            result,
+            log: cycle.log().clone(),
+            pushes: self.pushes,
+            initial: self.initial,
+            last,
+            form: cycle.form().clone(),
+            wall_time,
+            executor,
+            safety,
+        })
+    }
 }
 
 fn aim_of(aims: &[(usize, f64)], number: usize) -> f64 {

@@ -122,6 +122,8 @@ pub enum Fault {
     PartKnocked {
         detail: String,
     },
+    /// A controlled stop was asked from outside the cycle (the operator).
+    StopRequested,
 }
 
 impl Fault {
@@ -152,6 +154,7 @@ impl Fault {
             Fault::PlanningOverrun { .. } => "planning_overrun",
             Fault::NotDecidable { .. } => "not_decidable",
             Fault::PartKnocked { .. } => "part_knocked",
+            Fault::StopRequested => "stop_requested",
         }
     }
 }

@@ -84,6 +84,20 @@ pub fn stale_bound(watchdog: f64) -> f64 {
     watchdog
 }
 
+/// What every executor checks before it runs a cycle: a timeout it accepts, a watchdog the
+/// servo's beat can keep.
+pub(crate) fn check(cycle: &Cycle, info: &ringcenter_hal::StationInfo) -> Result<(), ExecutorError> {
+    let timeout = cycle.config().timeout;
+    if !(timeout > 0.0 && timeout <= MAX_TIMEOUT) {
+        return Err(ExecutorError::Timeout(timeout));
+    }
+    let dt = cycle.config().servo_period();
+    if !(info.watchdog_timeout > 2.0 * dt) {
+        return Err(ExecutorError::Watchdog { watchdog_s: info.watchdog_timeout, period_s: dt });
+    }
+    Ok(())
+}
+
 /// Run one cycle to its end on a station with virtual time. `observer` sees the station and
 /// the events of each tick right after it (tests and reports read the simulator's oracle
 /// there; the cycle never sees it); `sink` receives the events the communication task hands
@@ -95,15 +109,10 @@ pub fn run_virtual<S: Station + VirtualTime>(
     mut observer: impl FnMut(&S, &[Timed]),
     mut sink: impl FnMut(&Timed),
 ) -> Result<VirtualRun, ExecutorError> {
+    check(cycle, station.info())?;
     let timeout = cycle.config().timeout;
-    if !(timeout > 0.0 && timeout <= MAX_TIMEOUT) {
-        return Err(ExecutorError::Timeout(timeout));
-    }
     let dt = cycle.config().servo_period();
     let watchdog = station.info().watchdog_timeout;
-    if !(watchdog > 2.0 * dt) {
-        return Err(ExecutorError::Watchdog { watchdog_s: watchdog, period_s: dt });
-    }
     station.configure()?;
     station.activate()?;
     let comm_period = 1.0 / cycle.config().comm_rate;

@@ -6,9 +6,11 @@ pub mod config;
 pub mod cycle;
 pub mod events;
 pub mod executor;
+pub mod executor_rt;
 pub mod feedforward;
 pub mod form;
 pub mod policy;
+pub mod rt;
 pub mod safety;
 
 pub use config::{CycleConfig, Gains, QuantumPush};

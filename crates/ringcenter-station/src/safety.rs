@@ -197,6 +197,12 @@ pub const RULES: &[Rule] = &[
         detection: "a task's cost above half the servo period",
     },
     Rule {
+        fault: "stop_requested",
+        category: Controlled,
+        reason: "the operator asked for a stop; nothing is wrong",
+        detection: "`POST /api/stop` to the station service, taken by the servo at its next tick",
+    },
+    Rule {
         fault: "not_decidable",
         category: Controlled,
         reason: "the measurement cannot decide the centre; nothing is wrong with the axes",
@@ -275,6 +281,7 @@ mod tests {
             Fault::PlanningOverrun { cost_s: 1.0 },
             Fault::NotDecidable { detail: s() },
             Fault::PartKnocked { detail: s() },
+            Fault::StopRequested,
         ];
         for f in &all {
             match f {
@@ -301,7 +308,8 @@ mod tests {
                 | Fault::DeadlineMissed { .. }
                 | Fault::PlanningOverrun { .. }
                 | Fault::NotDecidable { .. }
-                | Fault::PartKnocked { .. } => {}
+                | Fault::PartKnocked { .. }
+                | Fault::StopRequested => {}
             }
         }
         all

@@ -871,6 +871,25 @@ impl Cycle {
         }
     }
 
+    /// Make room for `n` events in the log up front (a real-time executor: the servo thread
+    /// then does not grow it).
+    pub fn reserve_events(&mut self, n: usize) {
+        self.log.events.reserve(n);
+    }
+
+    /// A controlled stop asked from outside the cycle (the operator, through the station
+    /// service): stop category 2, the slide stopped and retracted, the spindle spun down.
+    pub fn request_stop(&mut self, t: f64, station: &mut dyn Station) {
+        if self.result.is_none() {
+            self.fail(t, Fault::StopRequested, station);
+        }
+    }
+
+    /// The push planned and waiting for its start angle, as it will be logged when it starts.
+    pub fn next_push(&self) -> Option<crate::events::PushPlanRecord> {
+        self.planned.as_ref().map(|p| self.plan_record(self.memory.pushes + 1, p))
+    }
+
     /// End the cycle now (the executor's safety net).
     pub fn abort(&mut self, t: f64, fault: Fault) {
         if self.fault.is_none() {
