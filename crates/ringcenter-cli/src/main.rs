@@ -6,6 +6,10 @@ mod out;
 
 use clap::{Parser, Subcommand};
 
+/// Counts the servo thread's allocations (the real-time executor's check that it makes none).
+#[global_allocator]
+static ALLOCATOR: ringcenter_station::rt::alloc_count::CountingAllocator = ringcenter_station::rt::alloc_count::CountingAllocator;
+
 /// Automatic centering of bearing rings on a rotary table, and its digital twin.
 #[derive(Parser)]
 #[command(name = "ringcenter", version, about, long_about = None)]
@@ -31,6 +35,12 @@ enum Command {
     Roundness(cmd::roundness::RoundnessArgs),
     /// Point a friction-afflicted axis (the PPR paper's ball-screw table) with PPR or PID.
     Pointing(cmd::pointing::PointingArgs),
+    /// Run the station service: cycles on the real-time executor, driven over HTTP and a
+    /// WebSocket (docs/protocol.md).
+    Serve(cmd::serve::ServeArgs),
+    /// Measure the wake-up latency of a real-time loop, or the real-time executor's timing in a
+    /// cycle (docs/realtime.md).
+    Jitter(cmd::jitter::JitterArgs),
 }
 
 fn main() {
@@ -42,6 +52,8 @@ fn main() {
         Command::Fit(a) => cmd::fit::run(a),
         Command::Roundness(a) => cmd::roundness::run(a),
         Command::Pointing(a) => cmd::pointing::run(a),
+        Command::Serve(a) => cmd::serve::run(a),
+        Command::Jitter(a) => cmd::jitter::run(a),
     };
     std::process::exit(exit::report(result));
 }

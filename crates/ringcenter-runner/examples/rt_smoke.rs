@@ -19,8 +19,8 @@ fn main() {
     let spec = RunSpec { station, part, true_part: None, config, seed, offset, direction, pacing: Default::default(), injections: vec![] };
     let v = run_cycle(&spec).unwrap();
     println!("virtual: {:?} pushes {} t {:.2} wall {:.3}", v.result.verdict, v.result.pushes, v.result.cycle_time, v.wall_time);
-    let (mut host, target) = link(spec.config.servo_rate, speed);
-    let (o, run) = run_cycle_rt(&spec, RtOptions { speed, ..Default::default() }, target).unwrap();
+    let (_commands, mut host, target) = link(spec.config.servo_rate, speed);
+    let (o, run) = run_cycle_rt(&spec, RtOptions { speed, ..Default::default() }, target, |_| {}).unwrap();
     println!(
         "rt: {:?} {:?} pushes {} t {:.2} wall {:.3} stats {:?}",
         o.result.verdict, o.result.fault, o.result.pushes, o.result.cycle_time, o.wall_time, run.stats

@@ -89,14 +89,24 @@ pub fn run_cycle(spec: &RunSpec) -> Result<RunOutcome, String> {
 
 /// One cycle on the twin on the real-time executor: the twin stepped by the servo thread,
 /// paced at `opts.speed` times real time, the host reading `target`'s other ends while it runs.
-/// The outcome is the virtual run's, with the real-time run's own account beside it.
-pub fn run_cycle_rt(spec: &RunSpec, opts: RtOptions, target: TargetEnds) -> Result<(RunOutcome, RtRun), String> {
+/// The outcome is the virtual run's, with the real-time run's own account beside it. `tap`
+/// sees the twin after every tick on the servo thread (tests read its oracle there).
+pub fn run_cycle_rt(
+    spec: &RunSpec,
+    opts: RtOptions,
+    target: TargetEnds,
+    mut tap: impl FnMut(&FaultInjector<SimStation>) + Send,
+) -> Result<(RunOutcome, RtRun), String> {
     let (mut sim, mut cycle) = place(spec)?;
     let mut truth = Truth::new(spec, &sim);
     let wall = std::time::Instant::now();
     let t0 = sim.time();
     let plant = |s: &mut FaultInjector<SimStation>, t: f64| s.advance_to(t0 + t);
-    let run = run_rt(&mut sim, &mut cycle, opts, plant, |s, events| truth.observe(s, events), target).map_err(|e| e.to_string())?;
+    let observer = |s: &FaultInjector<SimStation>, events: &[ringcenter_station::Timed]| {
+        truth.observe(s, events);
+        tap(s);
+    };
+    let run = run_rt(&mut sim, &mut cycle, opts, plant, observer, target).map_err(|e| e.to_string())?;
     let out = truth.outcome(spec, sim, &cycle, run.result.clone(), run.stats, wall.elapsed().as_secs_f64())?;
     Ok((out, run))
 }

@@ -114,6 +114,7 @@ pub const COMMAND_CAPACITY: usize = 64;
 #[derive(Debug, Clone, Copy, Default)]
 struct ServoTiming {
     wake: Histogram,
+    lateness: Histogram,
     tick: Histogram,
     plant: Histogram,
     servo: Histogram,
@@ -153,8 +154,11 @@ pub struct Timing {
     /// Ticks that woke more than one servo period late ([`deadline_limit_ns`]; the first ends
     /// the cycle: `deadline_missed`).
     pub deadline_misses: u64,
-    /// Servo wake-up latency: how late after its deadline the thread ran.
+    /// Servo wake-up latency: how late after its deadline the thread ran when it had slept
+    /// (the system's share), and how late every tick began (overruns' debt included: what
+    /// the deadline rule judges).
     pub wake_latency: Summary,
+    pub lateness: Summary,
     /// Execution time of the whole tick and of its parts: the plant step (the twin's
     /// physics, with the read), the servo task (servo, acquisition, model request), the
     /// communication task.
@@ -193,9 +197,11 @@ impl Clock {
     }
 }
 
-/// The host's ends of the links to a running cycle.
+/// The host's end of the command ring (one writer: the host serialises its commands).
+pub type Commander = rtrb::Producer<HostCommand>;
+
+/// The host's ends of the links from a running cycle.
 pub struct HostEnds {
-    pub commands: rtrb::Producer<HostCommand>,
     pub events: rtrb::Consumer<Timed>,
     pub live: rtrb::Consumer<LiveFrame>,
     servo_timing: triple_buffer::Output<ServoTiming>,
@@ -217,7 +223,7 @@ pub struct TargetEnds {
 }
 
 /// The links of one cycle, for a cycle of servo rate `rate_hz` paced at `speed`.
-pub fn link(rate_hz: f64, speed: f64) -> (HostEnds, TargetEnds) {
+pub fn link(rate_hz: f64, speed: f64) -> (Commander, HostEnds, TargetEnds) {
     let (commands, commands_rx) = rtrb::RingBuffer::new(COMMAND_CAPACITY);
     let (events_tx, events) = rtrb::RingBuffer::new(EVENT_CAPACITY);
     let (live_tx, live) = rtrb::RingBuffer::new(LIVE_CAPACITY);
@@ -225,7 +231,6 @@ pub fn link(rate_hz: f64, speed: f64) -> (HostEnds, TargetEnds) {
     let (model_in, model_out) = triple_buffer::triple_buffer(&ModelTiming::default());
     let clock = Arc::new(Clock::default());
     let host = HostEnds {
-        commands,
         events,
         live,
         servo_timing: servo_out,
@@ -236,7 +241,7 @@ pub fn link(rate_hz: f64, speed: f64) -> (HostEnds, TargetEnds) {
         speed,
     };
     let target = TargetEnds { commands: commands_rx, events: events_tx, live: live_tx, servo_timing: servo_in, model_timing: model_in, clock };
-    (host, target)
+    (commands, host, target)
 }
 
 impl HostEnds {
@@ -259,6 +264,7 @@ impl HostEnds {
             overruns: s.overruns,
             deadline_misses: s.deadline_misses,
             wake_latency: s.wake.summary(),
+            lateness: s.lateness.summary(),
             tick: s.tick.summary(),
             plant: s.plant.summary(),
             servo_task: s.servo.summary(),
@@ -390,9 +396,13 @@ fn servo_loop<S: Station>(
     let mut clock = Periodic::new(period_ns);
     let mut k: u64 = 0;
     while !cycle.finished() {
-        let late = clock.wait();
+        let wake = clock.wait();
         let woke = now_ns();
-        timing.wake.record(late);
+        let late = wake.late_ns;
+        if wake.slept {
+            timing.wake.record(late);
+        }
+        timing.lateness.record(late);
         k += 1;
         stats.ticks += 1;
         timing.ticks += 1;

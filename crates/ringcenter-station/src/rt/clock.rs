@@ -48,12 +48,23 @@ impl Periodic {
         self.start_ns + (self.k + 1) * self.period_ns
     }
 
-    /// Sleep until the next deadline; returns how late the thread woke, ns (0 when on time:
-    /// the clock read right after the sleep returned is at or past the deadline).
-    pub fn wait(&mut self) -> u64 {
+    /// Sleep until the next deadline; returns how late the thread runs after it.
+    pub fn wait(&mut self) -> Wake {
         let deadline = self.next_deadline_ns();
         self.k += 1;
+        let slept = now_ns() < deadline;
         sleep_until_ns(deadline);
-        now_ns().saturating_sub(deadline)
+        Wake { late_ns: now_ns().saturating_sub(deadline), slept }
     }
+}
+
+/// One wake-up of a [`Periodic`] loop.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Wake {
+    /// How late after the deadline the thread runs, ns.
+    pub late_ns: u64,
+    /// The deadline was still ahead when the loop went to sleep: `late_ns` is the system's
+    /// wake-up latency. Otherwise the loop's own work ran past it (an overrun) and `late_ns`
+    /// is that overrun's debt.
+    pub slept: bool,
 }

@@ -1,0 +1,67 @@
+//! `ringcenter serve`: the station service (docs/protocol.md). The twin runs cycles on the
+//! real-time executor; clients drive it over HTTP and watch it over a WebSocket.
+
+use crate::exit::{bad_input, Outcome};
+use crate::out::outln;
+use clap::Args;
+use ringcenter_presets::load_station;
+use ringcenter_service::protocol::Realtime;
+use ringcenter_service::{check_bind, read_token, ServeConfig, TestHooks, DEFAULT_BIND};
+use ringcenter_station::executor_rt::MAX_SPEED;
+use ringcenter_station::rt::privileges;
+use std::net::SocketAddr;
+use std::path::PathBuf;
+
+/// Run the station service until interrupted (Ctrl-C).
+///
+/// Binds 127.0.0.1:7878 by default. Any other address beyond loopback needs --token-file:
+/// every /api request must then carry `Authorization: Bearer TOKEN`.
+#[derive(Args)]
+pub struct ServeArgs {
+    /// Station preset name or path to a station TOML file.
+    #[arg(long, default_value = "thesis-prototype")]
+    pub station: String,
+    /// Address and port to listen on (port 0: any free port; the startup line says which).
+    #[arg(long, default_value = DEFAULT_BIND, value_name = "ADDR:PORT")]
+    pub bind: String,
+    /// Pace the twin at this many station seconds per wall second (1 = real time), above 0
+    /// and up to 1000.
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    pub speed: f64,
+    /// File whose first line is the bearer token (one word, at least 16 characters).
+    #[arg(long, value_name = "FILE")]
+    pub token_file: Option<PathBuf>,
+}
+
+pub fn run(a: ServeArgs) -> Outcome {
+    let station = load_station(&a.station).map_err(|e| bad_input(e.to_string()))?;
+    let bind: SocketAddr = a.bind.parse().map_err(|e| bad_input(format!("--bind {}: {e} (give ADDR:PORT, for example 127.0.0.1:7878)", a.bind)))?;
+    if !(a.speed > 0.0 && a.speed <= MAX_SPEED) {
+        return Err(bad_input(format!("--speed {} must lie in (0, {MAX_SPEED}]", a.speed)));
+    }
+    let token = match &a.token_file {
+        Some(p) => Some(read_token(p).map_err(bad_input)?),
+        None => None,
+    };
+    check_bind(&bind, token.as_deref()).map_err(bad_input)?;
+    let warning = privileges::prepare();
+    if let Some(w) = &warning {
+        eprintln!("{w}");
+    }
+    let realtime = Realtime { granted: warning.is_none(), warning };
+    let cfg = ServeConfig { station, bind, speed: a.speed, token, realtime, hooks: TestHooks::default(), on_finished: None };
+    let rt = tokio::runtime::Builder::new_multi_thread().worker_threads(2).enable_all().build()?;
+    rt.block_on(async move {
+        let service = ringcenter_service::start(cfg).await.map_err(bad_input)?;
+        outln!(
+            "ringcenter station service on {} (station {}, speed {}, protocol {})",
+            service.url(),
+            a.station,
+            a.speed,
+            ringcenter_service::protocol::PROTOCOL_VERSION
+        )?;
+        let _ = tokio::signal::ctrl_c().await;
+        service.shutdown(std::time::Duration::from_secs(5)).await.map_err(bad_input)?;
+        Ok(0)
+    })
+}
