@@ -18,7 +18,7 @@ pub fn run_document(spec: &RunSpec, out: &RunOutcome) -> Value {
         "verdict": out.result.verdict,
         "decided_by": out.result.decided_by,
         "centered": out.result.centered,
-        "fault": out.result.fault,
+        "fault": out.result.fault.as_ref().map(fault_record),
         "final_offset_uncertainty_um": out.result.final_offset_uncertainty.map(|u| u * 1e6),
         "final_offset_true_um": out.final_offset_true() * 1e6,
         "final_offset_estimated_um": out.result.final_offset_estimated.map(|d| d * 1e6),
@@ -30,6 +30,16 @@ pub fn run_document(spec: &RunSpec, out: &RunOutcome) -> Value {
         "pushes_log": pushes_log(out),
         "safety": out.safety,
     })
+}
+
+/// A fault as the run document records it: `reason` its stable name (`Fault::name`), beside
+/// its figures.
+fn fault_record(f: &ringcenter_station::events::Fault) -> Value {
+    let mut v = serde_json::to_value(f).unwrap_or(Value::Null);
+    if let Some(m) = v.as_object_mut() {
+        m.insert("reason".into(), json!(f.name()));
+    }
+    v
 }
 
 /// One object per push, as `run --json`'s `pushes_log`.

@@ -89,6 +89,8 @@ struct CycleRecord {
     error: Option<String>,
     fault: Option<FaultInfo>,
     oracle: Vec<OracleSample>,
+    estop_at: Option<f64>,
+    stop_at: Option<f64>,
     done: bool,
 }
 
@@ -106,6 +108,8 @@ impl CycleRecord {
             pushes: self.pushes,
             result: self.result.clone(),
             error: self.error.clone(),
+            estop_at_s: self.estop_at,
+            stop_at_s: self.stop_at,
         }
     }
 
@@ -357,6 +361,8 @@ impl Host {
             error: None,
             fault: None,
             oracle: Vec::new(),
+            estop_at: None,
+            stop_at: None,
             done: false,
         };
         st.cycles.insert(id, record);
@@ -529,6 +535,7 @@ impl Host {
                 rec.fault = out.result.fault.as_ref().map(FaultInfo::from);
                 rec.phase = "done".into();
                 rec.t = rec.t.max(out.result.total_time);
+                (rec.estop_at, rec.stop_at) = (run.estop_at, run.stop_at);
                 // A stop that took the drives' power (category 0 or 1) holds the station.
                 station_fault = rec.fault.clone().filter(|f| f.stop_category <= 1);
                 if let Some(h) = &hook {

@@ -163,6 +163,10 @@ pub struct CycleView {
     pub result: Option<serde_json::Value>,
     /// Why the cycle could not run, when it could not (the result is then null).
     pub error: Option<String>,
+    /// Station time at which an E-stop, or a controlled stop, from the host reached the
+    /// target (its first servo tick after the command), s.
+    pub estop_at_s: Option<f64>,
+    pub stop_at_s: Option<f64>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
