@@ -483,3 +483,14 @@ pub fn schemas() -> Vec<(&'static str, serde_json::Value)> {
         ("client_message", s::<ClientMessage>()),
     ]
 }
+
+/// The schemas as docs/protocol.md holds them, between its markers (checked by a test;
+/// `cargo run -p ringcenter-service --example protocol_schemas` prints it).
+pub fn schemas_markdown() -> String {
+    let mut out = String::from("<!-- schemas: generated from crates/ringcenter-service/src/protocol.rs -->\n");
+    for (name, schema) in schemas() {
+        out.push_str(&format!("\n### `{name}`\n\n```json\n{}\n```\n", serde_json::to_string_pretty(&schema).unwrap_or_default()));
+    }
+    out.push_str("<!-- end of schemas -->\n");
+    out
+}
