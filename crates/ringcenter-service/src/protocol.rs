@@ -437,6 +437,8 @@ pub struct CycleSnapshot {
 /// includes, and the stream goes on from the next one.
 #[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
 #[serde(tag = "type", rename_all = "snake_case")]
+// Each message is built and serialised at once; its size in memory does not matter.
+#[allow(clippy::large_enum_variant)]
 pub enum StreamMessage {
     /// First on every connection (and after `lagged`): the whole state.
     Snapshot { seq: u64, t: f64, status: Status, cycle: Option<CycleSnapshot> },

@@ -277,11 +277,6 @@ impl HostEnds {
             model_points_dropped: s.model_points_dropped,
         }
     }
-
-    /// The servo's wake-up latency histogram, as (upper bucket edge ns, count).
-    pub fn wake_histogram(&mut self) -> Vec<(u64, u64)> {
-        self.servo_timing.read().wake.buckets().collect()
-    }
 }
 
 /// One cycle's end on the real-time executor.
