@@ -13,7 +13,7 @@ use ringcenter_runner::run::{random_offset, run_cycle_rt, RunOutcome, RunSpec};
 use ringcenter_station::events::{Event, Phase};
 use ringcenter_station::executor_rt::{link, Commander, HostCommand, HostEnds, ModelStall, RtOptions, RtRun, Timing};
 use ringcenter_station::CycleConfig;
-use std::collections::{BTreeMap, HashMap};
+use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 use tokio::sync::broadcast;
@@ -29,6 +29,32 @@ const BROADCAST_CAPACITY: usize = 1024;
 const LIVE_PER_SECOND: f64 = 50.0;
 /// Samples on the stream: one per this much table angle, rad (1 deg).
 const SAMPLE_SPACING: f64 = std::f64::consts::PI / 180.0;
+/// The host keeps the events of this many recent cycles (for snapshots), the view and result
+/// of this many more; older cycles are the results store's.
+const CYCLES_WITH_EVENTS: usize = 8;
+const CYCLES_KEPT: usize = 1000;
+/// Client ids remembered, per kind of command: a repeat comes within seconds, not hours.
+const CLIENT_IDS_KEPT: usize = 256;
+
+/// The most recent client ids and what their command did, oldest first.
+struct Recent<V> {
+    entries: std::collections::VecDeque<(String, V)>,
+}
+
+impl<V: Clone> Recent<V> {
+    fn new() -> Recent<V> {
+        Recent { entries: std::collections::VecDeque::with_capacity(CLIENT_IDS_KEPT) }
+    }
+    fn get(&self, id: &str) -> Option<V> {
+        self.entries.iter().find(|(k, _)| k == id).map(|(_, v)| v.clone())
+    }
+    fn insert(&mut self, id: &str, v: V) {
+        if self.entries.len() == CLIENT_IDS_KEPT {
+            self.entries.pop_front();
+        }
+        self.entries.push_back((id.to_string(), v));
+    }
+}
 
 /// What `GET /api/cycles/{id}` and the hook see of a cycle that has ended.
 pub struct FinishedCycle<'a> {
@@ -145,8 +171,8 @@ struct State {
     last: Option<u64>,
     next_id: u64,
     /// client_id -> what its command did (cycle id for starts).
-    cycle_clients: HashMap<String, u64>,
-    command_clients: HashMap<String, CommandAccepted>,
+    cycle_clients: Recent<u64>,
+    command_clients: Recent<CommandAccepted>,
     seq: u64,
 }
 
@@ -167,8 +193,8 @@ impl Host {
             running: None,
             last: None,
             next_id: 1,
-            cycle_clients: HashMap::new(),
-            command_clients: HashMap::new(),
+            cycle_clients: Recent::new(),
+            command_clients: Recent::new(),
             seq: 0,
         };
         Arc::new(Host { cfg, state: Mutex::new(state), tx })
@@ -308,7 +334,7 @@ impl Host {
     pub fn start_cycle(self: &Arc<Self>, req: StartCycle) -> Result<CycleCreated, ApiError> {
         let mut st = self.lock();
         if let Some(id) = req.client_id.as_ref().and_then(|c| st.cycle_clients.get(c)) {
-            return Ok(CycleCreated { id: *id, repeated: true });
+            return Ok(CycleCreated { id, repeated: true });
         }
         if let Some(r) = &st.running {
             return Err(ApiError::conflict(format!("cycle {} is running; stop it or wait for its end", r.id)));
@@ -344,7 +370,7 @@ impl Host {
         let thread = thread.map_err(|e| ApiError::internal(format!("cannot start the cycle's thread: {e}")))?;
         st.next_id += 1;
         if let Some(c) = &req.client_id {
-            st.cycle_clients.insert(c.clone(), id);
+            st.cycle_clients.insert(c, id);
         }
         let record = CycleRecord {
             id,
@@ -378,12 +404,12 @@ impl Host {
     }
 
     fn repeated(st: &State, client: &Option<String>) -> Option<CommandAccepted> {
-        client.as_ref().and_then(|c| st.command_clients.get(c)).map(|a| CommandAccepted { repeated: true, ..a.clone() })
+        client.as_ref().and_then(|c| st.command_clients.get(c)).map(|a| CommandAccepted { repeated: true, ..a })
     }
 
     fn remember(st: &mut State, client: &Option<String>, a: &CommandAccepted) {
         if let Some(c) = client {
-            st.command_clients.insert(c.clone(), a.clone());
+            st.command_clients.insert(c, a.clone());
         }
     }
 
@@ -523,7 +549,6 @@ impl Host {
             Ok((r, trace)) => (r, trace),
             Err(_) => (Err("the cycle's thread panicked".to_string()), Vec::new()),
         };
-        let hook = self.cfg.on_finished.clone();
         let Some(rec) = st.cycles.get_mut(&id) else { return };
         rec.done = true;
         rec.oracle = trace;
@@ -538,9 +563,6 @@ impl Host {
                 (rec.estop_at, rec.stop_at) = (run.estop_at, run.stop_at);
                 // A stop that took the drives' power (category 0 or 1) holds the station.
                 station_fault = rec.fault.clone().filter(|f| f.stop_category <= 1);
-                if let Some(h) = &hook {
-                    h(&FinishedCycle { id, spec: &rec.spec, outcome: out, run, document: &doc });
-                }
                 rec.result = Some(doc);
             }
             Err(e) => {
@@ -554,6 +576,28 @@ impl Host {
         self.send(&mut st, |seq| StreamMessage::CycleEnded { seq, t, cycle_id: id, verdict, result, error });
         let status = self.status_of(&st);
         self.send(&mut st, |seq| StreamMessage::Status { seq, t, status });
+        Self::prune(&mut st);
+        let (spec, doc) = st.cycles.get(&id).map_or((None, None), |r| (Some(r.spec.clone()), r.result.clone()));
+        drop(st);
+        // The hook may take its time (a database write): never under the lock.
+        if let (Some(h), Some(spec), Ok((out, run)), Some(doc)) = (&self.cfg.on_finished, spec, &outcome, doc) {
+            h(&FinishedCycle { id, spec: &spec, outcome: out, run, document: &doc });
+        }
+    }
+
+    /// Keep the events of the last few cycles and the results of the last many.
+    fn prune(st: &mut State) {
+        let ids: Vec<u64> = st.cycles.keys().rev().copied().collect();
+        for (age, id) in ids.into_iter().enumerate() {
+            if age >= CYCLES_KEPT {
+                st.cycles.remove(&id);
+            } else if age >= CYCLES_WITH_EVENTS {
+                if let Some(r) = st.cycles.get_mut(&id) {
+                    r.events = Vec::new();
+                    r.oracle = Vec::new();
+                }
+            }
+        }
     }
 
     /// Wait until no cycle runs (tests and shutdown), at most `limit`.

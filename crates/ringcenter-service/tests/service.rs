@@ -30,7 +30,13 @@ fn verdict_of(out: &ringcenter_runner::RunOutcome) -> String {
 
 #[test]
 fn a_full_cycle_at_speed_20_ends_ok_with_the_run_document() {
-    let s = Served::start(20.0, TestHooks::default());
+    // The results store's hook: called once per finished cycle, with its document.
+    let finished = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+    let seen = finished.clone();
+    let hook: ringcenter_service::FinishedHook = std::sync::Arc::new(move |f: &ringcenter_service::FinishedCycle| {
+        seen.lock().unwrap().push((f.id, f.document["verdict"].clone(), f.outcome.result.pushes));
+    });
+    let s = Served::start_full("127.0.0.1:0", None, 20.0, TestHooks::default(), Some(hook));
     let (code, status) = s.get("/api/status");
     assert_eq!(code, 200);
     assert_eq!(status["phase"], "idle");
@@ -51,6 +57,7 @@ fn a_full_cycle_at_speed_20_ends_ok_with_the_run_document() {
         assert!(!doc[key].is_null(), "the run document has {key}: {doc}");
     }
     assert_eq!(doc["pushes_log"].as_array().unwrap().len() as u64, doc["pushes"].as_u64().unwrap());
+    assert_eq!(*finished.lock().unwrap(), vec![(id, doc["verdict"].clone(), doc["pushes"].as_u64().unwrap() as usize)]);
     let status = s.get("/api/status").1;
     assert_eq!(status["phase"], "idle");
     let timing = &status["timing"];
@@ -76,13 +83,16 @@ fn a_repeated_post_with_one_client_id_starts_one_cycle() {
     assert_eq!(s.post("/api/cycles", body).1["id"], a["id"], "still the same cycle after its end");
 }
 
-/// E-stop during a push: from the tick the command reaches the target, the slide comes to rest
-/// within the E-stop deceleration's stopping distance v0^2 / (2 a) plus one servo period at v0
-/// (the tick in which the drives take the command), and within v0 / a plus a servo period. The
-/// truth is the twin's oracle, recorded for tests only.
+/// E-stop during a push: from the tick the command reaches the target, the slide travels no
+/// further than the E-stop deceleration's stopping distance v0^2 / (2 a) plus one servo period
+/// at v0 (the tick in which the drives take the command), and is at rest (within 10 um of its
+/// final position from then on) within v0 / a plus a servo period. The truth is the twin's
+/// oracle, recorded for tests only.
 #[test]
 fn estop_mid_push_stops_the_slide_within_the_estop_distance() {
-    let s = Served::start(2.0, TestHooks { record_oracle: true, ..TestHooks::default() });
+    // Half real time: the 10 Hz stream and the request reach the target within 60 ms of
+    // station time, inside the first push's 110 ms controlled move.
+    let s = Served::start(0.5, TestHooks { record_oracle: true, ..TestHooks::default() });
     let mut ws = s.ws("");
     assert_eq!(ws.next()["type"], "snapshot");
     let id = s.post("/api/cycles", r#"{"part": "thesis-part-1", "seed": 3}"#).1["id"].as_u64().unwrap();
@@ -102,15 +112,21 @@ fn estop_mid_push_stops_the_slide_within_the_estop_distance() {
     let at = trace.iter().position(|o| o.t >= t_c - 1e-9).expect("the oracle at the command");
     let (x0, v0) = (trace[at].slide_position, trace[at].slide_velocity.abs());
     assert!(v0 > 1e-3, "the slide moves when the E-stop comes (mid-push): v0 = {v0} m/s");
-    // At rest: below 1 mm/s from then on (the disabled carriage rings at about 0.1 mm/s and
-    // holds its position to the micrometre), at its final position.
-    let rest = (at..trace.len()).find(|&i| trace[i..].iter().all(|o| o.slide_velocity.abs() < 1e-3)).expect("the slide comes to rest");
+    // At rest: from then on within 10 um of where it ends (the disabled carriage rings there by
+    // a few micrometres at up to 1.5 mm/s, about 80 Hz, and travels no further).
     let x_end = trace[trace.len() - 1].slide_position;
-    let distance = (x_end - x0).abs();
-    let bound = v0 * v0 / (2.0 * a_e) + v0 * dt;
-    assert!(distance <= bound, "stopped in {distance:e} m, bound {bound:e} m (v0 {v0} m/s)");
+    let rest = (at..trace.len()).find(|&i| trace[i..].iter().all(|o| (o.slide_position - x_end).abs() < 10e-6)).expect("the slide comes to rest");
     let took = trace[rest].t - t_c;
     assert!(took <= v0 / a_e + dt + 1e-9, "at rest {took} s after the command, bound {} s", v0 / a_e + dt);
+    let bound = v0 * v0 / (2.0 * a_e) + v0 * dt;
+    let farthest = trace[at..].iter().map(|o| (o.slide_position - x0).abs()).fold(0.0, f64::max);
+    assert!(farthest <= bound, "the slide went {farthest:e} m past where the E-stop found it, bound {bound:e} m (v0 {v0} m/s)");
+    // It came mid-push: in the jump-in, pause or controlled move.
+    let snap = s.ws("").next();
+    let events = snap["cycle"]["events"].as_array().unwrap().clone();
+    // (The cycle enters `faulted` in the command's own tick: the phase before it.)
+    let phase_then = events.iter().filter(|e| e["event"] == "phase" && e["t"].as_f64().unwrap() < t_c - 1e-9).last().unwrap()["phase"].clone();
+    assert!(["jump_in", "pause", "controlled_move"].contains(&phase_then.as_str().unwrap()), "the E-stop came in {phase_then}");
     // The station holds the fault until reset; then a new cycle may start.
     let status = s.get("/api/status").1;
     assert_eq!(status["phase"], "faulted", "{status}");

@@ -32,6 +32,10 @@ impl Served {
     }
 
     pub fn start_with(bind: &str, token: Option<&str>, speed: f64, hooks: TestHooks) -> Served {
+        Served::start_full(bind, token, speed, hooks, None)
+    }
+
+    pub fn start_full(bind: &str, token: Option<&str>, speed: f64, hooks: TestHooks, on_finished: Option<ringcenter_service::FinishedHook>) -> Served {
         let turn = ONE_AT_A_TIME.lock().unwrap_or_else(|p| p.into_inner());
         let rt = tokio::runtime::Builder::new_multi_thread().worker_threads(2).enable_all().build().unwrap();
         let cfg = ServeConfig {
@@ -41,7 +45,7 @@ impl Served {
             token: token.map(str::to_string),
             realtime: Realtime { granted: true, warning: None },
             hooks,
-            on_finished: None,
+            on_finished,
         };
         let service = rt.block_on(ringcenter_service::start(cfg)).unwrap();
         let port = service.addr.port();
