@@ -3,7 +3,7 @@
 //! the wake-up latency and its worst case); with `--cycle`, a centring cycle on the twin on
 //! the real-time executor and that executor's own histograms.
 
-use crate::exit::{bad_input, Outcome};
+use crate::exit::{bad_input, Finished, Outcome};
 use crate::out::outln;
 use clap::Args;
 use ringcenter_presets::{load_part, load_station};
@@ -80,7 +80,7 @@ fn bare(a: &JitterArgs) -> Outcome {
     if a.json {
         let v = serde_json::json!({ "rate_hz": a.rate_hz, "seconds": a.seconds, "fifo": fifo, "wake_latency": s, "wake_ups_later_than_a_period": misses });
         outln!("{v}")?;
-        return Ok(0);
+        return Ok(Finished::Good);
     }
     outln!("{} wake-ups at {} Hz ({} us period), {}", s.count, a.rate_hz, period_ns / 1000, if fifo { "SCHED_FIFO 80" } else { "normal priority" })?;
     outln!("{HEADER}")?;
@@ -90,7 +90,7 @@ fn bare(a: &JitterArgs) -> Outcome {
         outln!("  {:>10.1}: {c}", edge as f64 * 1e-3)?;
     }
     outln!("worst case {:.1} us; {misses} wake-ups later than a whole period", s.max_us)?;
-    Ok(0)
+    Ok(Finished::Good)
 }
 
 fn cycle(a: &JitterArgs, part: &str) -> Outcome {
@@ -111,7 +111,7 @@ fn cycle(a: &JitterArgs, part: &str) -> Outcome {
             "{}",
             serde_json::json!({ "part": spec.part.name, "seed": a.seed, "verdict": out.result.verdict, "fault": out.result.fault, "cycle_time_s": out.result.cycle_time, "timing": t })
         )?;
-        return Ok(0);
+        return Ok(Finished::Good);
     }
     let verdict = serde_json::to_value(out.result.verdict).ok().and_then(|v| v.as_str().map(str::to_string)).unwrap_or_default();
     outln!(
@@ -145,5 +145,5 @@ fn cycle(a: &JitterArgs, part: &str) -> Outcome {
         t.overruns,
         t.deadline_misses
     )?;
-    Ok(0)
+    Ok(Finished::Good)
 }

@@ -10,5 +10,6 @@ pub mod roundness;
 mod roundness_report;
 pub mod run;
 mod run_report;
+pub mod schema;
 pub mod serve;
 pub mod sim;

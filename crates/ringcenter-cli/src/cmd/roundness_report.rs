@@ -16,7 +16,7 @@ pub fn sheet(file: &Path, a: &Analysis) -> String {
         ("part", part),
         ("source", file.display().to_string()),
         ("date", super::run_report::report_date()),
-        ("software", ringcenter_report::software_version()),
+        ("software", format!("ringcenter {}", ringcenter_runner::output::software_version())),
         ("filter", filter_words(a.filter.as_ref())),
         ("points", format!("{} ({} UPR resolvable)", a.points, a.nyquist_upr)),
         ("MMC radius", format!("{:.6} mm", a.mmc_radius * 1e3)),

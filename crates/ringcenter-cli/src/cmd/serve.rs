@@ -1,7 +1,7 @@
 //! `ringcenter serve`: the station service (docs/protocol.md). The twin runs cycles on the
 //! real-time executor; clients drive it over HTTP and watch it over a WebSocket.
 
-use crate::exit::{bad_input, Outcome};
+use crate::exit::{bad_input, Finished, Outcome};
 use crate::out::outln;
 use clap::Args;
 use ringcenter_presets::load_station;
@@ -62,6 +62,6 @@ pub fn run(a: ServeArgs) -> Outcome {
         )?;
         let _ = tokio::signal::ctrl_c().await;
         service.shutdown(std::time::Duration::from_secs(5)).await.map_err(bad_input)?;
-        Ok(0)
+        Ok(Finished::Good)
     })
 }
