@@ -14,10 +14,17 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// Commands not run, by their text after `$ `, with the reason.
-const SKIP: &[(&str, &str)] = &[(
-    "ringcenter batch --part thesis-part-1 --part thesis-part-2 --part thesis-part-3 --part thesis-part-4 --cycles 50",
-    "200 cycles, about 20 s on 2 cores; the 2-cycle batches of tests/contracts.rs run the command",
-)];
+const SKIP: &[(&str, &str)] = &[
+    (
+        "ringcenter batch --part thesis-part-1 --part thesis-part-2 --part thesis-part-3 --part thesis-part-4 --cycles 50",
+        "200 cycles, about 20 s on 2 cores; the 2-cycle batches of tests/contracts.rs run the command",
+    ),
+    (
+        "ringcenter serve --speed 20 --bind 127.0.0.1:7979",
+        "a server runs until stopped; tests/serve.rs starts it on an ephemeral port and checks its startup line",
+    ),
+    ("ringcenter serve --speed 20 &", "a server runs until stopped; tests/serve.rs starts it on an ephemeral port and checks its startup line"),
+];
 
 fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").canonicalize().unwrap()
