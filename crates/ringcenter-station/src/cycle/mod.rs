@@ -988,7 +988,8 @@ impl Cycle {
             if self.half_turn.is_none() && e.covered() + 1e-9 >= std::f64::consts::PI {
                 self.half_turn = Some(e);
             }
-            self.log.push(answer.t, Event::Model { estimate: e, sem: fitted.sem, covariance: fitted.covariance, valid: chosen.valid });
+            // Logged when the servo has it (on the virtual executor, the request's own tick).
+            self.log.push(now, Event::Model { estimate: e, sem: fitted.sem, covariance: fitted.covariance, valid: chosen.valid });
             self.latest = Some((e, chosen));
             self.fresh = true;
         }

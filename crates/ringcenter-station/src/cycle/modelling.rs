@@ -27,16 +27,15 @@ pub(super) struct ToModel {
 pub(super) enum ToModelKind {
     /// A point for the estimator: table angle and radius, form already subtracted, m.
     Point { theta: f64, r: f64 },
-    /// Refit now. `t` is the cycle time of the request, `window_len` the servo's window
-    /// length then (the points this model rests on), `request` its number.
-    Fit { t: f64, window_len: usize, request: u64 },
+    /// Refit now. `window_len` is the servo's window length then (the points this model rests
+    /// on), `request` its number.
+    Fit { window_len: usize, request: u64 },
 }
 
 /// The answer to one `Fit`.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct FromModel {
     pub generation: u32,
-    pub t: f64,
     pub window_len: usize,
     pub request: u64,
     /// The model with both validity decisions and the chosen one; None when the estimator
@@ -101,7 +100,7 @@ impl Modeller {
                     // carries on with what it has; a cycle that long has timed out anyway.
                     let _ = self.estimator.push(theta, r);
                 }
-                ToModelKind::Fit { t, window_len, request } => {
+                ToModelKind::Fit { window_len, request } => {
                     fits += 1;
                     let model = self.estimator.estimate().ok().map(|e| {
                         let (sem, covariance) = self.validity.both(&e);
@@ -111,7 +110,7 @@ impl Modeller {
                         };
                         Fitted { estimate: e, sem, covariance, chosen }
                     });
-                    let answer = FromModel { generation: self.generation, t, window_len, request, model };
+                    let answer = FromModel { generation: self.generation, window_len, request, model };
                     if self.output.push(answer).is_err() {
                         self.lost_answers += 1;
                     }
@@ -157,7 +156,7 @@ impl ModelLink {
 
     /// Ask for a fit; false if the ring had no room (the request is lost and counted).
     pub fn request_fit(&mut self, t: f64, window_len: usize) -> bool {
-        let msg = ToModel { generation: self.generation, kind: ToModelKind::Fit { t, window_len, request: self.requested + 1 } };
+        let msg = ToModel { generation: self.generation, kind: ToModelKind::Fit { window_len, request: self.requested + 1 } };
         if self.to_model.push(msg).is_err() {
             self.dropped += 1;
             return false;
