@@ -6,6 +6,7 @@ use rand_chacha::ChaCha8Rng;
 use ringcenter_hal::VirtualTime;
 use ringcenter_presets::{PartPreset, StationPreset};
 use ringcenter_sim::{FaultInjector, Injection, Oracle, SimOptions, SimStation};
+use ringcenter_station::cycle::plausibility::Margins;
 use ringcenter_station::events::Event;
 use ringcenter_station::executor::{run_virtual, ExecutorStats, Pacing};
 use ringcenter_station::executor_rt::{run_rt, RtOptions, RtRun, TargetEnds};
@@ -61,6 +62,10 @@ pub struct RunOutcome {
     pub executor: ExecutorStats,
     /// With injections: what a safety reviewer asks of the run, from the oracle.
     pub safety: Option<SafetyRecord>,
+    /// How close the readings came to each plausibility bound, and the probe readings rejected
+    /// as spikes.
+    pub plausibility: Margins,
+    pub probe_spikes: u32,
 }
 
 impl RunOutcome {
@@ -197,6 +202,8 @@ impl Truth {
             wall_time,
             executor,
             safety,
+            plausibility: *cycle.plausibility().margins(),
+            probe_spikes: cycle.plausibility().spikes(),
         })
     }
 }

@@ -297,6 +297,21 @@ pub enum StreamEvent {
         rule: String,
     },
     Fault(FaultInfo),
+    /// A probe reading the plausibility check rejected as a spike (the cycle steered by its
+    /// prediction), with the cycle's count so far.
+    ProbeRejected {
+        theta_deg: f64,
+        extension_mm: f64,
+        count: u32,
+    },
+    /// The plausibility check that found the fault that follows (docs/faults.md).
+    Detected {
+        check: String,
+    },
+    /// The stop commanded for a fault: IEC 60204-1 category "0", "1" or "2".
+    Stop {
+        category: String,
+    },
 }
 
 fn word<T: Serialize>(v: &T) -> String {
@@ -366,6 +381,11 @@ impl From<&Event> for StreamEvent {
             Event::Verdict { verdict, decided_by } => StreamEvent::Verdict { verdict: word(verdict), decided_by: decided_by.to_string() },
             Event::Decided { rule } => StreamEvent::Decided { rule: rule.name().to_string() },
             Event::Fault(f) => StreamEvent::Fault(f.into()),
+            Event::ProbeRejected { theta, extension, count } => {
+                StreamEvent::ProbeRejected { theta_deg: theta.to_degrees(), extension_mm: extension * 1e3, count: *count }
+            }
+            Event::Detected { check } => StreamEvent::Detected { check: check.name().to_string() },
+            Event::Stop { category } => StreamEvent::Stop { category: word(category) },
         }
     }
 }

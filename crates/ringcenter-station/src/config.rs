@@ -42,6 +42,10 @@ pub struct CycleConfig {
     /// The probe's noise and resolution, m (station preset), for the uncertainty budget.
     pub probe_noise: f64,
     pub probe_resolution: f64,
+    /// The force sensor's noise (standard deviation) and resolution (one ADC count), N: what a
+    /// live sensor shows at rest, the floor the dead-sensor check looks for.
+    pub force_noise: f64,
+    pub force_resolution: f64,
     /// Below this offset a push waits for a model over a full revolution: on a shorter arc the
     /// part's form error can pass for offset of this size, m.
     pub full_revolution_below: f64,
@@ -99,10 +103,8 @@ pub struct CycleConfig {
     /// The table turns no faster than lets the surface move at this fraction of the slide's
     /// top speed along the probe line (offset times table rate).
     pub follow_reach: f64,
-    /// Below `fine_below` of offset the table turns at most this fast, rad/s: a heavy part's
-    /// short pushes move it in a breakaway jump whose moment is uncertain by some ms, and the
-    /// table's turn in that time is the push's angular error. `None`: no limit.
-    pub fine_spindle_speed: Option<f64>,
+    /// A heavy part's fine regime starts below this offset, m: its fine pushes (`fine_velocity`)
+    /// and its quantum endgame.
     pub fine_below: f64,
     /// Pushes from offsets below this are made with the table standing still at the push
     /// angle, m (`None`: always on the turning table). On a turning table a push's direction is
@@ -363,6 +365,9 @@ impl CycleConfig {
             max_uncertainty_fraction: 0.5,
             probe_noise: station.probe.noise_um * 1e-6,
             probe_resolution: station.probe.resolution_nm * 1e-9,
+            force_noise: station.force_sensor.noise_n,
+            // The ADC spans -range..range.
+            force_resolution: 2.0 * station.force_sensor.range_n / 2f64.powi(station.force_sensor.adc_bits as i32),
             full_revolution_below: 30e-6,
             learn_form: true,
             corrected_min_arc: std::f64::consts::PI,
@@ -391,7 +396,6 @@ impl CycleConfig {
             approach_clearance: 2e-3,
             spindle_safety_factor: 2.0,
             follow_reach: 0.7,
-            fine_spindle_speed: None,
             // A heavy part's fine regime: its last few quanta (five, or the 150 um the 18.9 kg
             // part's were tuned on, whichever is more).
             fine_below: physics.quantum.map_or(150e-6, |q| (5.0 * q.quantum).max(150e-6)),

@@ -409,7 +409,9 @@ fn servo_loop<S: Station>(
             cycle.abort(t, Fault::SensorFault { detail: format!("the station could not advance: {e}") });
             break;
         }
-        let _ = station.heartbeat();
+        // A beat that does not get through is for the station's watchdog to notice, and tells
+        // the cycle the link is down when reads fail too.
+        let link_down = matches!(station.heartbeat(), Err(HalError::Communication(_)));
         while let Ok(c) = ends.commands.pop() {
             match c {
                 HostCommand::Stop => {
@@ -440,16 +442,16 @@ fn servo_loop<S: Station>(
                 timing.allocations += allocs;
                 frame = Some(fb);
             }
-            Err(e) => {
+            Err(_) => {
                 stats.read_failures += 1;
                 let since = *stale_since.get_or_insert(t);
                 let stale_for = t - since + dt;
                 stats.longest_stale_s = stats.longest_stale_s.max(stale_for);
-                if stale_for > stale_limit * (1.0 + 1e-9) && !stats.feedback_lost {
-                    stats.feedback_lost = true;
-                    let _ = safety::stop(StopCategory::EStopThenOff, station);
-                    cycle.sensor_failure(t, &format!("no feedback for {:.0} ms: {e}", stale_for * 1e3), station);
-                }
+                // No control on an old frame: the cycle's stale tick holds the last commands
+                // and stops once the stale bound has passed.
+                let ((), allocs) = alloc_count::counting(|| cycle.servo_stale(t, stale_for, link_down, station));
+                timing.allocations += allocs;
+                stats.feedback_lost |= stale_for > stale_limit * (1.0 + 1e-9);
             }
         }
         let servo_done = now_ns();
