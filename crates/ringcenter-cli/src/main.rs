@@ -10,6 +10,10 @@ mod values;
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use exit::ErrorKind;
 
+/// Counts the servo thread's allocations (the real-time executor's check that it makes none).
+#[global_allocator]
+static ALLOCATOR: ringcenter_station::rt::alloc_count::CountingAllocator = ringcenter_station::rt::alloc_count::CountingAllocator;
+
 /// Automatic centering of bearing rings on a rotary table, and its digital twin.
 #[derive(Parser)]
 #[command(name = "ringcenter", version = ringcenter_runner::output::SOFTWARE_VERSION, about, long_about = None)]
@@ -45,6 +49,12 @@ enum Command {
     Export(cmd::export::ExportArgs),
     /// Trends across recorded cycles against limits learnt from a baseline, and the alerts.
     Drift(cmd::drift::DriftArgs),
+    /// Run the station service: cycles on the real-time executor, driven over HTTP and a
+    /// WebSocket (docs/protocol.md).
+    Serve(cmd::serve::ServeArgs),
+    /// Measure the wake-up latency of a real-time loop, or the real-time executor's timing in a
+    /// cycle (docs/realtime.md).
+    Jitter(cmd::jitter::JitterArgs),
     /// Print the JSON Schema of a command's --json output.
     Schema(cmd::schema::SchemaArgs),
 }
@@ -103,6 +113,8 @@ fn main() {
         Command::Replay(a) => cmd::replay::run(a),
         Command::Export(a) => cmd::export::run(a),
         Command::Drift(a) => cmd::drift::run(a),
+        Command::Serve(a) => cmd::serve::run(a),
+        Command::Jitter(a) => cmd::jitter::run(a),
         Command::Schema(a) => cmd::schema::run(a),
     };
     std::process::exit(exit::report(result, json));

@@ -22,6 +22,11 @@ const SKIP: &[(&str, &str)] = &[
     (STORE_DEMO[0], STORE_WHY),
     (STORE_DEMO[1], STORE_WHY),
     (STORE_DEMO[2], STORE_WHY),
+    (
+        "ringcenter serve --speed 20 --bind 127.0.0.1:7979",
+        "a server runs until stopped; tests/serve.rs starts it on an ephemeral port and checks its startup line",
+    ),
+    ("ringcenter serve --speed 20 &", "a server runs until stopped; tests/serve.rs starts it on an ephemeral port and checks its startup line"),
 ];
 
 /// The README's results-store example reads the store its two shell loops build (45 cycles,
