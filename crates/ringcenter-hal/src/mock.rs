@@ -112,6 +112,7 @@ impl Station for MockStation {
             slide_counts: (self.slide.position() / self.info.slide_m_per_count).round() as i64,
             probe: self.probe,
             force_volts: self.force_volts,
+            force_peak_volts: self.force_volts,
             slide_mode: self.slide.mode().into(),
             slide_motion_done: self.slide.motion_done(),
             stream_queued: self.slide.queued(),

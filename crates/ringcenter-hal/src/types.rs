@@ -126,6 +126,9 @@ pub struct Feedback {
     pub probe: ProbeReading,
     /// Force sensor output, V (compression positive).
     pub force_volts: f64,
+    /// The largest force sensor output since the previous read, V (the amplifier's peak hold;
+    /// at least `force_volts`): an impact shorter than the servo period shows here.
+    pub force_peak_volts: f64,
     pub slide_mode: SlideMode,
     /// The last trapezoidal move or streamed profile has finished.
     pub slide_motion_done: bool,
@@ -281,5 +284,11 @@ impl StationInfo {
     /// Force of a sensor voltage, N.
     pub fn force(&self, volts: f64) -> f64 {
         volts / self.force_v_per_n
+    }
+
+    /// The largest force since the previous reading, N: the peak hold's, never below the
+    /// sample (a station without peak hold reports 0 and so gives the sample).
+    pub fn peak_force(&self, fb: &Feedback) -> f64 {
+        self.force(fb.force_peak_volts).max(self.force(fb.force_volts))
     }
 }

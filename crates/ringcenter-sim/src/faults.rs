@@ -399,6 +399,7 @@ impl<S: Physical> Station for FaultInjector<S> {
                 }
                 FaultKind::ForceDead if active => {
                     fb.force_volts = 0.0;
+                    fb.force_peak_volts = 0.0;
                     touched = true;
                 }
                 FaultKind::ProbeSpike if !s.started => {
@@ -409,6 +410,7 @@ impl<S: Physical> Station for FaultInjector<S> {
                 FaultKind::ForceSpike if !s.started => {
                     s.started = true;
                     fb.force_volts = s.inj.arg * info.force_v_per_n;
+                    fb.force_peak_volts = fb.force_peak_volts.max(fb.force_volts);
                     touched = true;
                 }
                 FaultKind::EncoderJump => {

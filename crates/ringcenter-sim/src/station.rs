@@ -61,6 +61,8 @@ pub struct SimStation {
     /// is going.
     lift: f64,
     lift_up: bool,
+    /// The largest contact force since the last read, N (the force amplifier's peak hold).
+    peak_force: f64,
     probe_rng: ChaCha8Rng,
     force_rng: ChaCha8Rng,
     max_radius: f64,
@@ -118,6 +120,7 @@ impl SimStation {
             roller_phase,
             lift: 0.0,
             lift_up: false,
+            peak_force: 0.0,
             probe_rng,
             force_rng,
             max_radius,
@@ -260,6 +263,9 @@ impl SimStation {
         }
         self.plant.clock = self.time;
         self.plant.advance(&self.model, &self.held, &self.spindle, dt, self.ideal).map_err(|f| HalError::Fault(format!("twin: {f}")))?;
+        if self.plant.modes.contact {
+            self.peak_force = self.peak_force.max(self.plant.last_forces.contact);
+        }
         if self.probe_contact_touching() {
             // The roller turns with the surface passing under it.
             self.roller_phase += self.spindle.speed.abs() * self.model.params.part.radius / self.model.params.probe.roller_radius * dt;
@@ -348,11 +354,14 @@ impl Station for SimStation {
             volts += fs.noise * fs.v_per_n * Self::gauss(&mut self.force_rng);
         }
         let volts = ((volts.clamp(-full_scale, full_scale)) / lsb).round() * lsb;
+        // The peak hold follows the force between reads; it restarts at every read.
+        let peak = ((std::mem::take(&mut self.peak_force) * fs.v_per_n).min(full_scale) / lsb).round() * lsb;
         Ok(Feedback {
             spindle_counts: (self.spindle.angle / TAU * cpr).floor() as i64,
             slide_counts: (self.plant.x.s / pp.slide.m_per_count).round() as i64,
             probe,
             force_volts: volts,
+            force_peak_volts: peak.max(volts),
             slide_mode: self.slide_mode(),
             slide_motion_done: self.board.reference.motion_done(),
             stream_queued: self.board.reference.queued(),

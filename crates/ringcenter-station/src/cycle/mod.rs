@@ -417,8 +417,10 @@ impl Cycle {
         if self.fault.is_none() && self.decided_at.is_none() && t > self.cfg.timeout {
             self.fail(t, Fault::Timeout { after_s: self.cfg.timeout }, station);
         }
-        if self.fault.is_none() && force > self.cfg.collision_force {
-            self.fail(t, Fault::Collision { force_n: force }, station);
+        // The peak since the last reading: a collision shorter than the period shows there.
+        let peak = self.info.peak_force(fb);
+        if self.fault.is_none() && peak > self.cfg.collision_force {
+            self.fail(t, Fault::Collision { force_n: peak }, station);
         }
         // The modelling task has not answered for this long: it is stalled, and every model
         // it might still bring is stale. The servo kept its period, so stop under control.

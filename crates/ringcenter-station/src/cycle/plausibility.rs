@@ -440,7 +440,7 @@ impl Plausibility {
             }
         }
         if seen.fault.is_none() && tick.stop.is_none() {
-            seen.fault = self.force(tick, fb.force_volts, force, fb, seen.probe);
+            seen.fault = self.force(tick, fb.force_volts, force, info.peak_force(fb), fb, seen.probe);
         }
         self.speed_prev = self.shadow.spindle.speed;
         seen
@@ -737,7 +737,9 @@ impl Plausibility {
         None
     }
 
-    fn force(&mut self, tick: &Tick, volts: f64, force: f64, fb: &Feedback, probe: Probe) -> Option<(Check, Fault)> {
+    /// `force` is the sample, `peak` the largest force since the last reading: the limits are
+    /// on the peak (an impact between samples), the dead-sensor checks on the sample.
+    fn force(&mut self, tick: &Tick, volts: f64, force: f64, peak: f64, fb: &Feedback, probe: Probe) -> Option<(Check, Fault)> {
         let l = self.limits;
         self.force_same = if self.force_prev == Some(volts) { self.force_same + 1 } else { 1 };
         self.force_prev = Some(volts);
@@ -749,8 +751,8 @@ impl Plausibility {
             self.margins.force_floor = self.margins.force_floor.max(self.force_same as f64 / l.force_floor as f64);
         }
         let pushing = matches!(tick.phase, Phase::JumpIn | Phase::Pause | Phase::ControlledMove);
-        if matches!(tick.phase, Phase::JumpIn | Phase::Pause) && force > l.unplanned_contact {
-            return Some((Check::ForceBeforeContact, Fault::UnplannedContact { force_n: force }));
+        if matches!(tick.phase, Phase::JumpIn | Phase::Pause) && peak > l.unplanned_contact {
+            return Some((Check::ForceBeforeContact, Fault::UnplannedContact { force_n: peak }));
         }
         if let Some(closing) = tick.push {
             let v = closing.map_or(l.closing_fallback, f64::abs);
@@ -759,10 +761,10 @@ impl Plausibility {
             self.push_limit = None;
         }
         if let (Some(limit), Phase::ControlledMove | Phase::Settle) = (self.push_limit, tick.phase) {
-            if force > limit {
-                return Some((Check::ForceBeyondPush, Fault::Collision { force_n: force }));
+            if peak > limit {
+                return Some((Check::ForceBeyondPush, Fault::Collision { force_n: peak }));
             }
-            self.margins.push_force = self.margins.push_force.max(force / limit);
+            self.margins.push_force = self.margins.push_force.max(peak / limit);
         }
         // The probe measures how far the pusher is pressed into the part only inside its stroke
         // (a reading at its end is no measurement) and from a reading it accepted.
