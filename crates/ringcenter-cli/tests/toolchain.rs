@@ -17,8 +17,9 @@ fn version(text: &str) -> [u64; 3] {
 fn no_locked_dependency_needs_a_newer_rust_than_the_workspace_declares() {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
-    let out =
-        std::process::Command::new(cargo).args(["metadata", "--format-version", "1", "--locked", "--offline"]).current_dir(root).output().expect("cargo runs");
+    // Not offline: a build downloads only its own target's crates, and the lock also holds
+    // other targets' (r-efi for UEFI), whose manifests cargo must fetch to list them.
+    let out = std::process::Command::new(cargo).args(["metadata", "--format-version", "1", "--locked"]).current_dir(root).output().expect("cargo runs");
     assert!(out.status.success(), "cargo metadata: {}", String::from_utf8_lossy(&out.stderr));
     let meta: Value = serde_json::from_slice(&out.stdout).unwrap();
     let packages = meta["packages"].as_array().unwrap();

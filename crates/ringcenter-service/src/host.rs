@@ -67,8 +67,8 @@ pub struct FinishedCycle<'a> {
 }
 
 /// Called on the host side when a cycle has ended, with its whole record (the results store
-/// plugs in here).
-pub type FinishedHook = Arc<dyn Fn(&FinishedCycle) + Send + Sync>;
+/// plugs in here); the drift alerts it returns go out on the stream.
+pub type FinishedHook = Arc<dyn Fn(&FinishedCycle) -> Vec<DriftNotice> + Send + Sync>;
 
 /// The twin's truth at one servo tick. Only for tests, through the Rust API
 /// ([`TestHooks::record_oracle`]): never on the protocol, never to the controller.
@@ -581,7 +581,13 @@ impl Host {
         drop(st);
         // The hook may take its time (a database write): never under the lock.
         if let (Some(h), Some(spec), Ok((out, run)), Some(doc)) = (&self.cfg.on_finished, spec, &outcome, doc) {
-            h(&FinishedCycle { id, spec: &spec, outcome: out, run, document: &doc });
+            let alerts = h(&FinishedCycle { id, spec: &spec, outcome: out, run, document: &doc });
+            if !alerts.is_empty() {
+                let mut st = self.lock();
+                for alert in alerts {
+                    self.send(&mut st, |seq| StreamMessage::DriftAlert { seq, t, cycle_id: id, alert });
+                }
+            }
         }
     }
 

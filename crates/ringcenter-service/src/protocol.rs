@@ -472,12 +472,26 @@ pub enum StreamMessage {
     Timing { seq: u64, t: f64, cycle_id: u64, timing: Timing },
     /// A cycle ended: its result, the document `run --json` prints.
     CycleEnded { seq: u64, t: f64, cycle_id: u64, verdict: String, result: Option<serde_json::Value>, error: Option<String> },
+    /// The results store's drift tracking raised an alert at this cycle (docs/records.md):
+    /// the figure (`friction`, `gap_calibration`, `pushes`, `cycle_time`), the rule that
+    /// signalled, and what moved and what to check.
+    DriftAlert { seq: u64, t: f64, cycle_id: u64, alert: DriftNotice },
     /// This client fell behind and missed `missed` messages; a snapshot follows.
     Lagged { seq: u64, t: f64, missed: u64 },
     /// The answer to a client's `ping`.
     Pong { seq: u64, t: f64 },
     /// The client sent a frame the service does not take.
     Error { seq: u64, t: f64, message: String },
+}
+
+/// A drift alert as the stream carries it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct DriftNotice {
+    pub metric: String,
+    pub signal: String,
+    /// What moved, and what to check ("friction up 30 % over the last 12 cycles: clean the
+    /// table or check the part's surface").
+    pub message: String,
 }
 
 /// Messages a client may send on the stream.

@@ -35,6 +35,7 @@ fn a_full_cycle_at_speed_20_ends_ok_with_the_run_document() {
     let seen = finished.clone();
     let hook: ringcenter_service::FinishedHook = std::sync::Arc::new(move |f: &ringcenter_service::FinishedCycle| {
         seen.lock().unwrap().push((f.id, f.document["verdict"].clone(), f.outcome.result.pushes));
+        Vec::new()
     });
     let s = Served::start_full("127.0.0.1:0", None, 20.0, TestHooks::default(), Some(hook));
     let (code, status) = s.get("/api/status");
@@ -283,4 +284,28 @@ fn the_page_is_served_from_the_binary() {
     let (code, schemas) = s.get("/api/schemas");
     assert_eq!(code, 200);
     assert!(schemas["stream_message"].is_object());
+}
+
+#[test]
+fn the_results_stores_drift_alerts_go_out_on_the_stream() {
+    // The hook is the store's (the CLI's `serve` records the cycle and returns the alerts
+    // `drift::alerts_raised_by` finds); here it raises one for every cycle.
+    let hook: ringcenter_service::FinishedHook = std::sync::Arc::new(|_: &ringcenter_service::FinishedCycle| {
+        vec![ringcenter_service::protocol::DriftNotice {
+            metric: "friction".into(),
+            signal: "ewma_beyond_limit".into(),
+            message: "friction up 30 % over the last 12 cycles: clean the table or check the part's surface".into(),
+        }]
+    });
+    let s = Served::start_full("127.0.0.1:0", None, 50.0, TestHooks::default(), Some(hook));
+    let mut ws = s.ws("");
+    let (code, v) = s.post("/api/cycles", r#"{"part": "thesis-part-1", "seed": 2}"#);
+    assert_eq!(code, 201, "{v}");
+    let id = v["id"].as_u64().unwrap();
+    let ended = ws.until(LIMIT, |m| m["type"] == "cycle_ended");
+    assert_eq!(ended["cycle_id"].as_u64(), Some(id));
+    let alert = ws.until(Duration::from_secs(10), |m| m["type"] == "drift_alert");
+    assert_eq!(alert["cycle_id"].as_u64(), Some(id));
+    assert_eq!(alert["alert"]["metric"], "friction");
+    assert!(alert["seq"].as_u64() > ended["seq"].as_u64(), "{alert} after {ended}");
 }

@@ -63,13 +63,13 @@ pub const RULES: &[Rule] = &[
         fault: "collision",
         category: PowerRemoved,
         reason: "more motor force only presses harder on what was hit",
-        detection: "force above `collision_force` on any servo sample, or in a push's controlled move and settling above twice the push's model (the breakaway at the largest friction the estimate accepts plus the elastic impact at the planned closing speed): 1 period",
+        detection: "the force's peak since the last reading (the sensor's peak hold) above `collision_force`, or in a push's controlled move and settling above twice the push's model (the breakaway at the largest friction the estimate accepts plus the elastic impact at the planned closing speed): 1 period",
     },
     Rule {
         fault: "drive_not_following",
         category: PowerRemoved,
         reason: "an axis that ignores its commands cannot be stopped by commanding it",
-        detection: "the slide encoder more than 0.5 mm (plus the measured force over the loop's stiffness) off the motion board's reference replayed from the commands, or the board reporting another mode than commanded for 2 periods; the spindle turning more than 50 counts off its commanded ramp",
+        detection: "the slide encoder more than 0.5 mm (plus the measured force over the loop's stiffness) off the motion board's reference replayed from the commands, or the board reporting another mode than commanded for 2 periods; the spindle turning more than 50 counts off its commanded ramp; the probe's lift-off reporting another state than commanded for longer than its travel time plus 1.5 periods",
     },
     Rule {
         fault: "spindle_stall",
@@ -87,7 +87,7 @@ pub const RULES: &[Rule] = &[
         fault: "unplanned_contact",
         category: EStopThenOff,
         reason: "something touches the pusher outside a push; the force is still below the collision limit, so a braked stop keeps the axes under control",
-        detection: "force above `unplanned_contact_force` outside a push's controlled move and its settling (the jump-in and the pause included): 1 period",
+        detection: "the force's peak above `unplanned_contact_force` outside a push's controlled move and its settling (the jump-in and the pause included): 1 period",
     },
     Rule {
         fault: "estop",

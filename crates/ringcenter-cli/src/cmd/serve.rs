@@ -7,10 +7,12 @@ use crate::out::outln;
 use clap::Args;
 use ringcenter_presets::load_station;
 use ringcenter_service::host::{FinishedCycle, FinishedHook};
+use ringcenter_service::protocol::DriftNotice;
 use ringcenter_service::protocol::Realtime;
 use ringcenter_service::{check_bind, read_token, ServeConfig, TestHooks, DEFAULT_BIND};
 use ringcenter_station::executor_rt::MAX_SPEED;
 use ringcenter_station::rt::privileges;
+use ringcenter_store::drift::{self, Signal};
 use ringcenter_store::{utc, NewCycle};
 use std::net::SocketAddr;
 use std::path::PathBuf;
@@ -72,13 +74,27 @@ pub fn run(a: ServeArgs) -> Outcome {
         let store = Mutex::new(open_for_writing(&path)?);
         let recording = format!("recording into {}", path.display());
         let hook: FinishedHook = Arc::new(move |c: &FinishedCycle| {
-            let recorded = match store.lock() {
-                Ok(mut s) => s.record(&NewCycle::of_run(c.spec, c.outcome, None, utc::now_ms())).map(|_| ()).map_err(|e| e.to_string()),
-                Err(_) => Err("the store's lock was poisoned".to_string()),
+            let Ok(mut s) = store.lock() else {
+                eprintln!("cycle {} was not recorded: the store's lock was poisoned", c.id);
+                return Vec::new();
             };
             // The station goes on; the record of this cycle is lost, and said so.
-            if let Err(e) = recorded {
-                eprintln!("cycle {} was not recorded: {e}", c.id);
+            let id = match s.record(&NewCycle::of_run(c.spec, c.outcome, None, utc::now_ms())) {
+                Ok(id) => id,
+                Err(e) => {
+                    eprintln!("cycle {} was not recorded: {e}", c.id);
+                    return Vec::new();
+                }
+            };
+            match drift::alerts_raised_by(&s, &id.to_string(), &drift::Rules::default()) {
+                Ok(alerts) => alerts
+                    .into_iter()
+                    .map(|a| DriftNotice { metric: a.metric.name().to_string(), signal: signal_name(a.signal).to_string(), message: a.message })
+                    .collect(),
+                Err(e) => {
+                    eprintln!("cycle {}: its drift figures could not be read: {e}", c.id);
+                    Vec::new()
+                }
             }
         });
         (Some(hook), recording)
@@ -98,4 +114,11 @@ pub fn run(a: ServeArgs) -> Outcome {
         service.shutdown(std::time::Duration::from_secs(5)).await.map_err(bad_input)?;
         Ok(Finished::Good)
     })
+}
+
+fn signal_name(s: Signal) -> &'static str {
+    match s {
+        Signal::EwmaBeyondLimit => "ewma_beyond_limit",
+        Signal::RunOnOneSide => "run_on_one_side",
+    }
 }
