@@ -20,6 +20,10 @@ pub struct Outline {
     terms: Vec<(u32, f64, f64)>,
     /// Periodic roughness samples, m; empty when the surface is ideal.
     roughness: Vec<f64>,
+    /// The form amplitudes' sum and the roughness table's largest magnitude, m: fixed with
+    /// the part, kept so that the probe's bounds cost nothing per reading.
+    form_deviation: f64,
+    roughness_peak: f64,
 }
 
 impl Outline {
@@ -52,7 +56,9 @@ impl Outline {
     fn with_roughness_table(radius: f64, form: &[(u32, f64, f64)], roughness: Vec<f64>) -> Self {
         let mut terms: Vec<(u32, f64, f64)> = form.iter().map(|&(k, a, ph)| (k, a * ph.cos(), a * ph.sin())).collect();
         terms.sort_by_key(|t| t.0);
-        Outline { radius, terms, roughness }
+        let form_deviation = terms.iter().map(|&(_, ac, as_)| ac.hypot(as_)).sum();
+        let roughness_peak = roughness.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        Outline { radius, terms, roughness, form_deviation, roughness_peak }
     }
 
     /// A perfect circle.
@@ -67,9 +73,12 @@ impl Outline {
     /// Largest deviation of the outline from its nominal circle, m: the form amplitudes' sum
     /// plus the roughness table's largest magnitude.
     pub fn deviation_bound(&self, with_roughness: bool) -> f64 {
-        let form: f64 = self.terms.iter().map(|&(_, ac, as_)| ac.hypot(as_)).sum();
-        let rough = if with_roughness { self.roughness.iter().fold(0.0f64, |m, v| m.max(v.abs())) } else { 0.0 };
-        form + rough
+        self.form_deviation + if with_roughness { self.roughness_peak } else { 0.0 }
+    }
+
+    /// No point of the outline (form and roughness) lies further than this from its centre, m.
+    pub fn radius_bound(&self) -> f64 {
+        self.radius + self.deviation_bound(true)
     }
 
     /// Shortest wavelength along the outline, m: of the highest form harmonic, and with

@@ -20,7 +20,8 @@ use crate::params::ProbeParams;
 /// Plunger geometry for a slide position and part pose.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ProbeContact {
-    /// World x of the surface on the probe line, m (None: the line misses the part).
+    /// World x of the surface on the probe line, m (None: the line misses the part, or the
+    /// plunger is provably over its range and the surface was not looked for).
     pub surface_x: Option<f64>,
     /// Plunger extension beyond bottomed-out, m, clamped to [0, stroke].
     pub extension: f64,
@@ -73,18 +74,35 @@ pub fn roller_surface_x(outline: &Outline, p: &ProbeParams, centre: [f64; 2], th
     let cells = ((hi - lo) / (outline.finest_wavelength(rough) / 8.0)).ceil();
     let n = if cells.is_finite() { (cells as usize).clamp(8, 1024) } else { 8 };
     let h = (hi - lo) / n as f64;
-    let (mut best, mut best_y) = (f64::NEG_INFINITY, y0);
-    for i in 0..=n {
+    // The grid's best point (the first of equals), found without evaluating the points that
+    // provably cannot beat the best so far: no outline point lies beyond `radius_bound` from
+    // the centre, so the sharp intersection at world y is at most the exit of that circle,
+    // x_centre + sqrt(R_max^2 - (y - y_centre)^2), and g at most that plus the roller's
+    // height there (1 nm of margin for the round-off of the intersection). Starting at the
+    // grid point nearest y0 finds a good best at once.
+    let x_centre = c * centre[0] + s * centre[1];
+    let r_max = outline.radius_bound();
+    let bound = |y: f64| -> f64 {
+        let (dc, dy) = (y - y_centre, y - e);
+        x_centre + (r_max * r_max - dc * dc).max(0.0).sqrt() + (rho * rho - dy * dy).max(0.0).sqrt() + 1e-9
+    };
+    let first = (((y0 - lo) / h).round().max(0.0) as usize).min(n);
+    let (mut best, mut best_i) = (f64::NEG_INFINITY, first);
+    for i in std::iter::once(first).chain((0..=n).filter(|&i| i != first)) {
         let y = lo + i as f64 * h;
+        if bound(y) < best {
+            continue;
+        }
         let v = g(y);
-        if v > best {
+        if v > best || (v == best && i < best_i) {
             best = v;
-            best_y = y;
+            best_i = i;
         }
     }
     if best == f64::NEG_INFINITY {
         return None;
     }
+    let best_y = lo + best_i as f64 * h;
     let (mut a, mut b) = ((best_y - h).max(lo), (best_y + h).min(hi));
     const INV_PHI: f64 = 0.618_033_988_749_894_9;
     let (mut y1, mut y2) = (b - INV_PHI * (b - a), a + INV_PHI * (b - a));
@@ -111,14 +129,30 @@ pub fn roller_surface_x(outline: &Outline, p: &ProbeParams, centre: [f64; 2], th
 /// The plunger against the part, for a slide (pusher face) at world x = `slide`: the roller's
 /// envelope when the probe bridges, else the sharp intersection.
 pub fn contact(outline: &Outline, p: &ProbeParams, slide: f64, centre: [f64; 2], theta: f64, rough: bool) -> ProbeContact {
+    if beyond_stroke(outline, p, slide, centre, theta) {
+        return contact_at(p, slide, None);
+    }
     let sx = if p.bridging { roller_surface_x(outline, p, centre, theta, rough) } else { surface_x(outline, p, centre, theta, rough) };
     contact_at(p, slide, sx)
+}
+
+/// The plunger is over its range whatever the outline does: even the outline's furthest
+/// possible point toward the slide (`radius_bound` beyond the centre's world x; the tip, sharp
+/// or roller, reads no further out than that) leaves it fully extended, with 1 nm of margin
+/// for round-off. The slide's approach and retract then cost no intersection.
+fn beyond_stroke(outline: &Outline, p: &ProbeParams, slide: f64, centre: [f64; 2], theta: f64) -> bool {
+    let (s, c) = theta.sin_cos();
+    let reach = c * centre[0] + s * centre[1] + outline.radius_bound();
+    slide - reach + p.face_extension >= p.stroke + 1e-9
 }
 
 /// The plunger against the sharp intersection: for the gauging force, which moves by
 /// 0.7 N / 25 mm = 28 mN/mm of extension, so the roller's envelope (at most tens of um away
 /// for an off-centre part) changes it by under 2 mN, and the servo-rate update stays cheap.
 pub fn sharp_contact(outline: &Outline, p: &ProbeParams, slide: f64, centre: [f64; 2], theta: f64) -> ProbeContact {
+    if beyond_stroke(outline, p, slide, centre, theta) {
+        return contact_at(p, slide, None);
+    }
     contact_at(p, slide, surface_x(outline, p, centre, theta, false))
 }
 
