@@ -1,13 +1,14 @@
 //! Monte Carlo batches: seeded cycles per part in parallel, summarised like thesis Table 5.4.
 
 use crate::run::{random_offset, run_cycle, RunOutcome, RunSpec};
-use rayon::prelude::*;
 use ringcenter_presets::{PartPreset, StationPreset};
 use ringcenter_station::executor::Pacing;
 use ringcenter_station::policy::verdict::Evaluation;
 use ringcenter_station::CycleConfig;
 use serde::Serialize;
 use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::Mutex;
 
 /// A batch over one or more parts.
 #[derive(Debug, Clone)]
@@ -173,31 +174,59 @@ pub fn run_batch_cycles_keeping(
     progress: &(dyn Fn() + Sync),
     keep: &(dyn Fn(&RunSpec, &RunOutcome) -> Result<(), String> + Sync),
 ) -> Result<Vec<PartBatch>, String> {
+    // One flat queue over every part's cycles, so no thread waits at the end of one part for
+    // another's last cycle, and the cycles likely to take longest first (the heaviest parts,
+    // the largest offsets), so the batch does not end on one long cycle. Every cycle's seed
+    // depends only on its part and index, so the order changes no result; the records are put
+    // back in batch order.
+    let mut jobs: Vec<(usize, usize, RunSpec)> = Vec::with_capacity(spec.parts.len() * spec.cycles);
+    for (i, (part, config)) in spec.parts.iter().enumerate() {
+        for k in 0..spec.cycles {
+            let seed = cycle_seed(spec.seed, &part.name, k);
+            let (offset, direction) = random_offset(seed, spec.offset_min, spec.offset_max);
+            let run = RunSpec {
+                station: spec.station.clone(),
+                part: part.clone(),
+                true_part: None,
+                config: config.clone(),
+                seed,
+                offset,
+                direction,
+                pacing: Pacing::default(),
+                injections: Vec::new(),
+            };
+            jobs.push((i, k, run));
+        }
+    }
+    jobs.sort_by(|a, b| b.2.part.mass_kg.total_cmp(&a.2.part.mass_kg).then(b.2.offset.total_cmp(&a.2.offset)));
+    let next = AtomicUsize::new(0);
+    let failed = AtomicBool::new(false);
+    let done: Mutex<Vec<(usize, usize, Result<(CycleRecord, RunOutcome), String>)>> = Mutex::new(Vec::with_capacity(jobs.len()));
+    rayon::scope(|s| {
+        for _ in 0..rayon::current_num_threads().min(jobs.len()) {
+            s.spawn(|_| {
+                // The first error stops the workers taking new cycles.
+                while !failed.load(Ordering::Relaxed) {
+                    let Some((i, k, run)) = jobs.get(next.fetch_add(1, Ordering::Relaxed)) else { break };
+                    let out = run_cycle(run).and_then(|o| keep(run, &o).map(|()| (CycleRecord::of(run, &o), o)));
+                    progress();
+                    if out.is_err() {
+                        failed.store(true, Ordering::Relaxed);
+                    }
+                    done.lock().unwrap_or_else(|e| e.into_inner()).push((*i, *k, out));
+                }
+            });
+        }
+    });
+    let mut done = done.into_inner().unwrap_or_else(|e| e.into_inner());
+    done.sort_by_key(|&(i, k, _)| (i, k));
+    let mut per_part: Vec<Vec<(CycleRecord, RunOutcome)>> = spec.parts.iter().map(|_| Vec::with_capacity(spec.cycles)).collect();
+    for (i, _, out) in done {
+        per_part[i].push(out?);
+    }
     let mut rows = Vec::new();
-    for (part, config) in &spec.parts {
-        // Collected into one Result: rayon stops handing out cycles at the first error.
-        let outcomes: Result<Vec<(CycleRecord, RunOutcome)>, String> = (0..spec.cycles)
-            .into_par_iter()
-            .map(|k| {
-                let seed = cycle_seed(spec.seed, &part.name, k);
-                let (offset, direction) = random_offset(seed, spec.offset_min, spec.offset_max);
-                let run = RunSpec {
-                    station: spec.station.clone(),
-                    part: part.clone(),
-                    true_part: None,
-                    config: config.clone(),
-                    seed,
-                    offset,
-                    direction,
-                    pacing: Pacing::default(),
-                    injections: Vec::new(),
-                };
-                let out = run_cycle(&run).and_then(|o| keep(&run, &o).map(|()| (CycleRecord::of(&run, &o), o)));
-                progress();
-                out
-            })
-            .collect();
-        let (cycles, outcomes): (Vec<CycleRecord>, Vec<RunOutcome>) = outcomes?.into_iter().unzip();
+    for ((part, config), outcomes) in spec.parts.iter().zip(per_part) {
+        let (cycles, outcomes): (Vec<CycleRecord>, Vec<RunOutcome>) = outcomes.into_iter().unzip();
         rows.push(PartBatch { stats: summarise(&part.name, config, &outcomes), cycles });
     }
     Ok(rows)
