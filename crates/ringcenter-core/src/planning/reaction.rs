@@ -629,6 +629,13 @@ impl TableConfig {
     }
 }
 
+/// How many built tables [`ReactionTable::build`] keeps per thread.
+pub const TABLES_KEPT: usize = 8;
+
+thread_local! {
+    static BUILT: std::cell::RefCell<Vec<(String, ReactionTable)>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
 /// The reaction model's predictions against push velocity for one part, for interpolation.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ReactionTable {
@@ -644,8 +651,28 @@ pub struct ReactionTable {
 }
 
 impl ReactionTable {
-    /// Simulate the grid (a few to a few tens of milliseconds; done once per part and friction).
+    /// Simulate the grid (a few to a few tens of milliseconds), or hand back a copy of the table
+    /// already built from the same parameters: a pure function of them, so each of a batch's
+    /// cycles (which all build their part's table) costs one build per part and thread. The
+    /// last [`TABLES_KEPT`] tables are kept per thread, keyed by the parameters' exact values.
     pub fn build(params: &ReactionParams, config: &TableConfig) -> Result<ReactionTable, PlanningError> {
+        // `{:?}` writes each f64 so that it reads back to the same bits (and -0 as -0).
+        let key = format!("{params:?} {config:?}");
+        if let Some(t) = BUILT.with(|b| b.borrow().iter().find(|(k, _)| *k == key).map(|(_, t)| t.clone())) {
+            return Ok(t);
+        }
+        let t = Self::simulate_grid(params, config)?;
+        BUILT.with(|b| {
+            let mut b = b.borrow_mut();
+            if b.len() == TABLES_KEPT {
+                b.remove(0);
+            }
+            b.push((key, t.clone()));
+        });
+        Ok(t)
+    }
+
+    fn simulate_grid(params: &ReactionParams, config: &TableConfig) -> Result<ReactionTable, PlanningError> {
         params.validate()?;
         let (v0, v1) = (positive("v_min", config.v_min)?, positive("v_max", config.v_max)?);
         if v1 <= v0 {
