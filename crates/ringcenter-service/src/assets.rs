@@ -1,6 +1,6 @@
-//! The operator's page, compiled into the binary: neither building nor running needs anything
-//! from outside. Every file under `assets/` is listed in [`ASSETS`] with its content type;
-//! the page of issue 15 replaces `assets/index.html` and adds its files here.
+//! The operator's page (docs/operator.md), compiled into the binary: neither building nor
+//! running needs anything from outside. The page is plain HTML, CSS and JavaScript with no
+//! build step; every file under `assets/` is listed in [`ASSETS`] with its content type.
 
 use crate::error::ApiError;
 use axum::extract::Path;
@@ -8,7 +8,11 @@ use axum::http::header;
 use axum::response::{IntoResponse, Response};
 
 /// (path under /assets/, content type, bytes).
-pub const ASSETS: &[(&str, &str, &[u8])] = &[("index.html", "text/html; charset=utf-8", include_bytes!("../assets/index.html"))];
+pub const ASSETS: &[(&str, &str, &[u8])] = &[
+    ("index.html", "text/html; charset=utf-8", include_bytes!("../assets/index.html")),
+    ("style.css", "text/css; charset=utf-8", include_bytes!("../assets/style.css")),
+    ("app.js", "text/javascript; charset=utf-8", include_bytes!("../assets/app.js")),
+];
 
 fn serve(path: &str) -> Response {
     match ASSETS.iter().find(|(p, _, _)| *p == path) {

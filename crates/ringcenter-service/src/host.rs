@@ -70,6 +70,36 @@ pub struct FinishedCycle<'a> {
 /// plugs in here).
 pub type FinishedHook = Arc<dyn Fn(&FinishedCycle) + Send + Sync>;
 
+/// Renders a finished cycle's HTML report (the CLI's `run --report`); called once per cycle,
+/// at its end.
+pub type ReportHook = Arc<dyn Fn(&RunSpec, &RunOutcome) -> String + Send + Sync>;
+
+/// The roundness sheet of a finished cycle's final revolution, as the reports draw it;
+/// `None` without a full final revolution (a cycle stopped early).
+fn roundness_sheet(spec: &RunSpec, out: &RunOutcome) -> Option<RoundnessSheet> {
+    use ringcenter_report::roundness::{filter_words, reference_table, spectrum_chart, RoundnessChart};
+    let roller = spec.station.probe.roller_radius_mm * 1e-3;
+    let options = ringcenter_core::roundness::Options::default();
+    let f = ringcenter_station::feedforward::record(&out.log, roller, ringcenter_runner::output::radius_bias(spec), &options).ok()??;
+    let a = &f.analysis;
+    let marks: Vec<(f64, String)> = a.runout.iter().map(|r| (r.expected_upr, format!("roller runout {:.1} UPR (removed)", r.expected_upr))).collect();
+    let (headers, rows) = reference_table(a);
+    Some(RoundnessSheet {
+        filter: filter_words(a.filter.as_ref()),
+        cutoff_upr: a.filter.as_ref().map(|f| f.cutoff_upr),
+        points: a.points,
+        nyquist_upr: a.nyquist_upr,
+        mmc_radius_mm: a.mmc_radius * 1e3,
+        mmc_radius_about_centre_mm: f.mmc_about_centre * 1e3,
+        runout: a.runout.as_ref().map(|r| format!("{:.3} µm at {:.2} UPR", r.amplitude * 1e6, r.expected_upr)),
+        reference_headers: headers.iter().map(|h| h.to_string()).collect(),
+        references: rows,
+        harmonics: a.harmonics.iter().map(|h| HarmonicRow { upr: h.upr, amplitude_um: h.amplitude * 1e6, phase_deg: h.phase.to_degrees() }).collect(),
+        profile_svg: RoundnessChart::new("Roundness profile, deviation from the LSC", a).to_svg(),
+        spectrum_svg: spectrum_chart(a, &marks),
+    })
+}
+
 /// The twin's truth at one servo tick. Only for tests, through the Rust API
 /// ([`TestHooks::record_oracle`]): never on the protocol, never to the controller.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -98,6 +128,7 @@ pub struct HostConfig {
     pub realtime: Realtime,
     pub hooks: TestHooks,
     pub on_finished: Option<FinishedHook>,
+    pub report: Option<ReportHook>,
 }
 
 struct CycleRecord {
@@ -118,6 +149,8 @@ struct CycleRecord {
     estop_at: Option<f64>,
     stop_at: Option<f64>,
     done: bool,
+    report: Option<Arc<str>>,
+    roundness: Option<Arc<RoundnessSheet>>,
 }
 
 impl CycleRecord {
@@ -129,6 +162,8 @@ impl CycleRecord {
             seed: self.spec.seed,
             initial_offset_mm: self.spec.offset * 1e3,
             initial_direction_deg: self.spec.direction.to_degrees(),
+            tolerance_um: self.spec.config.tolerance * 1e6,
+            roller_radius_mm: self.spec.config.roller_radius * 1e3,
             phase: self.phase.clone(),
             station_time_s: self.t,
             pushes: self.pushes,
@@ -136,6 +171,8 @@ impl CycleRecord {
             error: self.error.clone(),
             estop_at_s: self.estop_at,
             stop_at_s: self.stop_at,
+            report: self.report.is_some(),
+            roundness: self.roundness.is_some(),
         }
     }
 
@@ -233,6 +270,7 @@ impl Host {
             speed: self.cfg.speed,
             realtime: self.cfg.realtime.clone(),
             timing: rec.and_then(|r| r.timing),
+            parts: BUILTIN_PARTS.iter().map(|(n, _)| n.to_string()).collect(),
         }
     }
 
@@ -246,6 +284,22 @@ impl Host {
 
     pub fn cycle(&self, id: u64) -> Result<CycleView, ApiError> {
         self.lock().cycles.get(&id).map(CycleRecord::view).ok_or_else(|| ApiError::not_found(format!("no cycle {id}")))
+    }
+
+    /// A finished cycle's HTML report (kept for the last few cycles).
+    pub fn report(&self, id: u64) -> Result<Arc<str>, ApiError> {
+        let st = self.lock();
+        let rec = st.cycles.get(&id).ok_or_else(|| ApiError::not_found(format!("no cycle {id}")))?;
+        rec.report.clone().ok_or_else(|| ApiError::not_found(format!("cycle {id} has no report (it runs, it is too old, or this service renders none)")))
+    }
+
+    /// A finished cycle's roundness sheet (kept for the last few cycles).
+    pub fn roundness(&self, id: u64) -> Result<Arc<RoundnessSheet>, ApiError> {
+        let st = self.lock();
+        let rec = st.cycles.get(&id).ok_or_else(|| ApiError::not_found(format!("no cycle {id}")))?;
+        rec.roundness.clone().ok_or_else(|| {
+            ApiError::not_found(format!("cycle {id} has no roundness sheet (it runs, it is too old, or it ended without a full final revolution)"))
+        })
     }
 
     /// The twin's truth of cycle `id`, tick by tick, when [`TestHooks::record_oracle`] is on.
@@ -388,6 +442,8 @@ impl Host {
             fault: None,
             oracle: Vec::new(),
             estop_at: None,
+            report: None,
+            roundness: None,
             stop_at: None,
             done: false,
         };
@@ -564,6 +620,8 @@ impl Host {
                 // A stop that took the drives' power (category 0 or 1) holds the station.
                 station_fault = rec.fault.clone().filter(|f| f.stop_category <= 1);
                 rec.result = Some(doc);
+                rec.roundness = roundness_sheet(&rec.spec, out).map(Arc::new);
+                rec.report = self.cfg.report.as_ref().map(|r| Arc::from(r(&rec.spec, out)));
             }
             Err(e) => {
                 rec.error = Some(e.clone());
@@ -595,6 +653,8 @@ impl Host {
                 if let Some(r) = st.cycles.get_mut(&id) {
                     r.events = Vec::new();
                     r.oracle = Vec::new();
+                    r.report = None;
+                    r.roundness = None;
                 }
             }
         }

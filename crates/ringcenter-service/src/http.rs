@@ -37,6 +37,8 @@ pub fn router(app: App) -> Router {
         .route("/api/status", get(status))
         .route("/api/cycles", post(start_cycle))
         .route("/api/cycles/{id}", get(cycle))
+        .route("/api/cycles/{id}/report", get(report))
+        .route("/api/cycles/{id}/roundness", get(roundness))
         .route("/api/stop", post(stop))
         .route("/api/estop", post(estop))
         .route("/api/reset", post(reset))
@@ -122,8 +124,20 @@ async fn start_cycle(State(app): State<App>, body: Result<Bytes, axum::extract::
 }
 
 async fn cycle(State(app): State<App>, Path(id): Path<String>) -> Result<Json<CycleView>, ApiError> {
-    let id: u64 = id.parse().map_err(|_| ApiError::bad_field("id", format!("cycle id '{id}' is not a number")))?;
-    app.host.cycle(id).map(Json)
+    app.host.cycle(cycle_id(&id)?).map(Json)
+}
+
+fn cycle_id(id: &str) -> Result<u64, ApiError> {
+    id.parse().map_err(|_| ApiError::bad_field("id", format!("cycle id '{id}' is not a number")))
+}
+
+async fn report(State(app): State<App>, Path(id): Path<String>) -> Result<Response, ApiError> {
+    let html = app.host.report(cycle_id(&id)?)?;
+    Ok(([(header::CONTENT_TYPE, "text/html; charset=utf-8")], html.to_string()).into_response())
+}
+
+async fn roundness(State(app): State<App>, Path(id): Path<String>) -> Result<Json<RoundnessSheet>, ApiError> {
+    app.host.roundness(cycle_id(&id)?).map(|s| Json((*s).clone()))
 }
 
 async fn stop(State(app): State<App>, body: Result<Bytes, axum::extract::rejection::BytesRejection>) -> Result<Json<CommandAccepted>, ApiError> {

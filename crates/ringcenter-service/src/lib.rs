@@ -12,7 +12,7 @@ pub mod host;
 pub mod http;
 pub mod protocol;
 
-pub use host::{FinishedCycle, FinishedHook, Host, HostConfig, OracleSample, TestHooks};
+pub use host::{FinishedCycle, FinishedHook, Host, HostConfig, OracleSample, ReportHook, TestHooks};
 
 use ringcenter_presets::StationPreset;
 use std::net::SocketAddr;
@@ -36,6 +36,8 @@ pub struct ServeConfig {
     pub realtime: protocol::Realtime,
     pub hooks: TestHooks,
     pub on_finished: Option<FinishedHook>,
+    /// Renders each finished cycle's HTML report (`GET /api/cycles/{id}/report`).
+    pub report: Option<ReportHook>,
 }
 
 /// A bind beyond loopback without a token is refused: the protocol moves machinery.
@@ -86,7 +88,14 @@ pub async fn start(cfg: ServeConfig) -> Result<Service, String> {
     }
     let listener = tokio::net::TcpListener::bind(cfg.bind).await.map_err(|e| format!("cannot listen on {}: {e}", cfg.bind))?;
     let addr = listener.local_addr().map_err(|e| e.to_string())?;
-    let host = Host::new(HostConfig { station: cfg.station, speed: cfg.speed, realtime: cfg.realtime, hooks: cfg.hooks, on_finished: cfg.on_finished });
+    let host = Host::new(HostConfig {
+        station: cfg.station,
+        speed: cfg.speed,
+        realtime: cfg.realtime,
+        hooks: cfg.hooks,
+        on_finished: cfg.on_finished,
+        report: cfg.report,
+    });
     let app = http::App { host: host.clone(), token: cfg.token.map(Arc::from) };
     let (tx, rx) = tokio::sync::oneshot::channel::<()>();
     let router = http::router(app);

@@ -142,6 +142,8 @@ pub struct Status {
     pub realtime: Realtime,
     /// The real-time executor's timing in the running or last cycle.
     pub timing: Option<Timing>,
+    /// The built-in part presets `POST /api/cycles` takes by name.
+    pub parts: Vec<String>,
 }
 
 /// `GET /api/cycles/{id}`.
@@ -154,6 +156,11 @@ pub struct CycleView {
     pub seed: u64,
     pub initial_offset_mm: f64,
     pub initial_direction_deg: f64,
+    /// The part's centring tolerance (the verdict's limit on offset plus uncertainty), um.
+    pub tolerance_um: f64,
+    /// Radius of the probe's roller tip, mm (0: a point tip): a model's reading on the part
+    /// is the circle seen through this tip.
+    pub roller_radius_mm: f64,
     /// The cycle's phase now (done at the end).
     pub phase: String,
     pub station_time_s: f64,
@@ -167,6 +174,11 @@ pub struct CycleView {
     /// target (its first servo tick after the command), s.
     pub estop_at_s: Option<f64>,
     pub stop_at_s: Option<f64>,
+    /// `GET /api/cycles/{id}/report` serves the cycle's HTML report (as `ringcenter run
+    /// --report` writes it).
+    pub report: bool,
+    /// `GET /api/cycles/{id}/roundness` serves the roundness sheet of its final revolution.
+    pub roundness: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
@@ -174,6 +186,42 @@ pub struct CycleView {
 pub enum CycleState {
     Running,
     Done,
+}
+
+/// `GET /api/cycles/{id}/roundness`: the roundness sheet of a finished cycle's final
+/// revolution (the feed-forward record), with the charts the HTML reports draw.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct RoundnessSheet {
+    /// The profile filter in words (`Gaussian low-pass, 50 UPR cut-off`).
+    pub filter: String,
+    /// The filter's cut-off, UPR (null: no filter).
+    pub cutoff_upr: Option<f64>,
+    /// Samples in the revolution, and the highest UPR they resolve.
+    pub points: usize,
+    pub nyquist_upr: usize,
+    /// Largest radius about the table axis (the MMC radius), and about the part's centre, mm.
+    pub mmc_radius_mm: f64,
+    pub mmc_radius_about_centre_mm: f64,
+    /// The roller-tip runout removed first, in words (null: none).
+    pub runout: Option<String>,
+    /// The reference circles' table: its column headers and one row per circle (LSC, MZC,
+    /// MCC, MIC), with RONt.
+    pub reference_headers: Vec<String>,
+    pub references: Vec<Vec<String>>,
+    /// The strongest harmonics, strongest first.
+    pub harmonics: Vec<HarmonicRow>,
+    /// The polar profile as deviation from the LSC, magnified, the four reference circles and
+    /// their contact points (SVG, the report's chart).
+    pub profile_svg: String,
+    /// The harmonic spectrum with the filter's cut-off marked (SVG, the report's chart).
+    pub spectrum_svg: String,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct HarmonicRow {
+    pub upr: usize,
+    pub amplitude_um: f64,
+    pub phase_deg: f64,
 }
 
 /// A push as planned, before it starts (in `live`) and as it starts (`push_planned`).
@@ -501,6 +549,7 @@ pub fn schemas() -> Vec<(&'static str, serde_json::Value)> {
         ("error", s::<ErrorBody>()),
         ("status", s::<Status>()),
         ("cycle", s::<CycleView>()),
+        ("roundness_sheet", s::<RoundnessSheet>()),
         ("stream_message", s::<StreamMessage>()),
         ("client_message", s::<ClientMessage>()),
     ]

@@ -83,7 +83,16 @@ pub fn run(a: ServeArgs) -> Outcome {
         });
         (Some(hook), recording)
     };
-    let cfg = ServeConfig { station, bind, speed: a.speed, token, realtime, hooks: TestHooks::default(), on_finished };
+    let cfg = ServeConfig {
+        station,
+        bind,
+        speed: a.speed,
+        token,
+        realtime,
+        hooks: TestHooks::default(),
+        on_finished,
+        report: Some(Arc::new(crate::cmd::run_report::render)),
+    };
     let rt = tokio::runtime::Builder::new_multi_thread().worker_threads(2).enable_all().build()?;
     rt.block_on(async move {
         let service = ringcenter_service::start(cfg).await.map_err(bad_input)?;

@@ -46,6 +46,7 @@ impl Served {
             realtime: Realtime { granted: true, warning: None },
             hooks,
             on_finished,
+            report: None,
         };
         let service = rt.block_on(ringcenter_service::start(cfg)).unwrap();
         let port = service.addr.port();
