@@ -1,5 +1,7 @@
-//! The longest servo task of cycles on the virtual executor, wall clock: what the planner
-//! costs inside the tick, without threads.
+//! The longest servo task of cycles on the virtual executor, wall clock. The virtual executor
+//! runs the planning task in place, inside the tick that asks for a plan, so this is what the
+//! planner would cost a servo tick without its own thread (the real-time executor runs it on
+//! the modelling thread: `ringcenter jitter --cycle` prints its "plan task" row).
 use ringcenter_hal::{Station, VirtualTime};
 use ringcenter_presets::{load_part, load_station};
 use ringcenter_runner::run::random_offset;

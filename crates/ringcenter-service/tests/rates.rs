@@ -4,14 +4,10 @@
 //! threads' interleaving), so a rate may differ by chance but not by more than noise: each
 //! part's two counts must not differ at the 5 % level by Fisher's exact test.
 //!
-//! What the machine gives (docs/realtime.md): the push planner runs inside the servo tick,
-//! and the first plan of a light part's cycle (its model-predictive free-slide compensation)
-//! takes 10 to 30 ms on this shared 2-core machine, two to three 100 Hz periods. The deadline
-//! rule then stops the cycle with `deadline_missed`, as it must, at any speed factor (the limit
-//! is one period of station time late: 20 ms of work). So the test asserts that every cycle
-//! whose verdict differs from the virtual executor's ended with `deadline_missed`, and that
-//! the cycles without a missed deadline match the virtual rates within noise; it prints how
-//! many deadlines were missed.
+//! The push planner runs on the modelling thread (docs/realtime.md): the servo tick asks for a
+//! plan and keeps following until it is back, so no tick does the planner's 8 to 46 ms of
+//! work and the deadline rule (one period of station time late) has nothing to catch. The
+//! test asserts that no cycle missed a deadline and that the rates match within noise.
 //!
 //! The suite runs 3 cycles per part (about 10 s); `--ignored` runs the 30-cycle comparison
 //! whose figures docs/realtime.md records.
@@ -27,8 +23,8 @@ use ringcenter_station::CycleConfig;
 use std::time::Duration;
 
 const PARTS: [&str; 4] = ["thesis-part-1", "thesis-part-2", "thesis-part-3", "thesis-part-4"];
-/// The fastest pacing at which this 2-core machine keeps the twin's step (about 60 us per
-/// 10 ms tick) and the planner's longest tick (15 ms) inside the deadline rule.
+/// A fast pacing this 2-core machine keeps: the twin's step (about 75 us) within the 200 us
+/// paced period.
 const SPEED: f64 = 50.0;
 
 /// Two-sided Fisher exact test of a 2x2 table (a of n1 against b of n2): the probability of a
@@ -49,7 +45,7 @@ fn compare(cycles: usize) {
     let station = load_station("thesis-prototype").unwrap();
     for name in PARTS {
         let part = load_part(name).unwrap();
-        let (mut ok_rt, mut ok_virtual, mut same, mut missed) = (0u64, 0u64, 0usize, 0usize);
+        let (mut ok_rt, mut ok_virtual, mut same) = (0u64, 0u64, 0usize);
         for k in 0..cycles {
             let seed = cycle_seed(1000, &part.name, k);
             let (offset, direction) = random_offset(seed, 1e-3, 20e-3);
@@ -70,11 +66,7 @@ fn compare(cycles: usize) {
             assert_eq!(code, 201, "{created}");
             let done = s.wait_done(created["id"].as_u64().unwrap(), Duration::from_secs(120));
             let r_ok = done["result"]["verdict"] == "ok";
-            if done["result"]["fault"]["reason"] == "deadline_missed" {
-                missed += 1;
-                s.post("/api/reset", "{}");
-                continue;
-            }
+            assert_ne!(done["result"]["fault"]["reason"], "deadline_missed", "{name} cycle {k} seed {seed}: {done}");
             ok_virtual += v_ok as u64;
             ok_rt += r_ok as u64;
             same += (r_ok == v_ok) as usize;
@@ -84,9 +76,9 @@ fn compare(cycles: usize) {
                 s.post("/api/reset", "{}");
             }
         }
-        let n = (cycles - missed) as u64;
+        let n = cycles as u64;
         let p = fisher(ok_rt, n, ok_virtual, n);
-        eprintln!("{name}: {missed} of {cycles} cycles stopped by deadline_missed; of the other {n}: ok {ok_rt} real-time at {SPEED} x, {ok_virtual} virtual, {same} with the same verdict; Fisher p = {p:.3}");
+        eprintln!("{name}: of {n} cycles ok {ok_rt} real-time at {SPEED} x, {ok_virtual} virtual, {same} with the same verdict; Fisher p = {p:.3}");
         assert!(p >= 0.05, "{name}: ok {ok_rt}/{n} real-time against {ok_virtual}/{n} virtual (p = {p:.3})");
     }
     let timing = &s.get("/api/status").1["timing"];
@@ -102,12 +94,12 @@ fn fisher_exact_test() {
 }
 
 #[test]
-fn verdict_rates_match_the_virtual_executor_but_for_missed_deadlines_3_cycles() {
+fn verdict_rates_match_the_virtual_executor_without_a_missed_deadline_3_cycles() {
     compare(3);
 }
 
 #[test]
 #[ignore = "120 cycles through the service: about two minutes"]
-fn verdict_rates_match_the_virtual_executor_but_for_missed_deadlines_30_cycles() {
+fn verdict_rates_match_the_virtual_executor_without_a_missed_deadline_30_cycles() {
     compare(30);
 }

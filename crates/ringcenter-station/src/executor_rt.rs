@@ -133,6 +133,7 @@ struct ServoTiming {
 #[derive(Debug, Clone, Copy, Default)]
 struct ModelTiming {
     task: Histogram,
+    plan: Histogram,
     wake: Histogram,
     fifo: bool,
 }
@@ -167,8 +168,10 @@ pub struct Timing {
     pub servo_task: Summary,
     pub comm_task: Summary,
     /// The modelling thread: time from its wake-up to the answers being out (one poll of
-    /// the ring), and its wake-up latency after the servo's request.
+    /// the ring), the planning task's time on the same thread (one poll of its ring: a push's
+    /// plan, a friction estimate), and its wake-up latency after the servo's request.
     pub model_task: Summary,
+    pub plan_task: Summary,
     pub model_wake_latency: Summary,
     /// Heap allocations inside the servo and communication tasks on the servo thread (null:
     /// the counting allocator is not installed in this binary).
@@ -270,6 +273,7 @@ impl HostEnds {
             servo_task: s.servo.summary(),
             comm_task: s.comm.summary(),
             model_task: m.task.summary(),
+            plan_task: m.plan.summary(),
             model_wake_latency: m.wake.summary(),
             servo_allocations: self.allocations_counted.then_some(s.allocations),
             events_dropped: s.events_dropped,
@@ -438,6 +442,10 @@ fn servo_loop<S: Station>(
                         ends.clock.requested_ns.store(now_ns(), Ordering::Relaxed);
                         model_thread.unpark();
                     }
+                    if cycle.plan_requested() {
+                        ends.clock.requested_ns.store(now_ns(), Ordering::Relaxed);
+                        model_thread.unpark();
+                    }
                 });
                 timing.allocations += allocs;
                 frame = Some(fb);
@@ -556,10 +564,15 @@ fn model_loop(mut m: Modeller, mut out: triple_buffer::Input<ModelTiming>, clock
         }
         if m.has_work() {
             let t0 = now_ns();
-            if m.poll() > 0 {
-                timing.task.record(now_ns() - t0);
-                out.write(timing);
+            let fits = m.poll();
+            let t1 = now_ns();
+            if fits > 0 {
+                timing.task.record(t1 - t0);
             }
+            if m.poll_plans() > 0 {
+                timing.plan.record(now_ns() - t1);
+            }
+            out.write(timing);
             continue;
         }
         if done.load(Ordering::Acquire) {

@@ -138,6 +138,7 @@ fn cycle(a: &JitterArgs, part: &str) -> Outcome {
     outln!("{}", row("  comm task", &t.comm_task))?;
     outln!("{}", row("model wake-up latency", &t.model_wake_latency))?;
     outln!("{}", row("model task", &t.model_task))?;
+    outln!("{}", row("plan task", &t.plan_task))?;
     let allocs = t.servo_allocations.map_or("not counted".to_string(), |n| n.to_string());
     outln!(
         "{} ticks, {} overruns (tick longer than the period), {} deadline misses; servo-thread allocations {allocs}",

@@ -1,15 +1,16 @@
 //! Live friction estimation in the cycle (thesis eq. 6.12-6.15, docs/planning.md): what a
-//! finished push tells the estimate, and the running value the next pushes are planned with.
+//! finished push tells the estimate. The estimate itself, and the running value the next
+//! pushes are planned with, are the planning task's (`planning`).
 
+use super::planning::{FrictionJob, ToPlan};
 use super::{ActivePush, Cycle};
-use crate::events::{Event, FrictionRecord};
-use ringcenter_core::planning::push::closing_profile;
-use ringcenter_core::planning::push_friction::{estimate_push, ClosingProfile, PushObservation};
+use ringcenter_hal::Station;
 
 impl Cycle {
     /// What a finished push tells the friction estimate, if it should teach it: not a
     /// quantum push, not a fine push at the fixed fine velocity, and a move of some size.
-    pub(super) fn friction_observation(&self, p: &ActivePush, asked: f64) -> Option<(usize, PushObservation)> {
+    /// The move the models see after it (`moved`) is filled in at its judgement.
+    pub(super) fn friction_observation(&self, p: &ActivePush, asked: f64) -> Option<FrictionJob> {
         let fine = self.cfg.fine_velocity.is_some() && self.cfg.fixed_velocity.is_none() && p.before.offset < self.cfg.fine_below;
         if !self.cfg.friction_estimation || p.kind.is_quantum() || fine || asked < self.cfg.friction_min_move {
             return None;
@@ -20,57 +21,28 @@ impl Cycle {
         if !(travel > 0.0) {
             return None;
         }
-        let period = self.info.stream_period;
-        let stream = (!self.played_stream.is_empty()).then_some(self.played_stream.as_slice());
-        let speeds = closing_profile(&p.plan.push, p.before.offset, p.before.radius, self.spindle_speed, stream, period);
-        let obs = PushObservation {
-            velocity: p.plan.push.push_velocity,
-            travel,
-            decel: p.plan.push.accel,
-            peak_force: self.cfg.friction_from_force.then_some(p.peak_force),
-            free_slide: None,
-            table_rate: self.spindle_speed,
+        Some(FrictionJob {
+            number: p.number,
+            push: p.plan.push,
             offset: p.before.offset,
-            // The impact and the ride follow the speed the faces close at, the table's turn
-            // included, and a shaped push's stream as played.
-            profile: (speeds.len() >= 2).then_some(ClosingProfile { speeds, period }),
-        };
-        Some((p.number, obs))
+            radius: p.before.radius,
+            table_rate: self.spindle_speed,
+            stream_period: self.info.stream_period,
+            travel,
+            peak_force: self.cfg.friction_from_force.then_some(p.peak_force),
+            moved: f64::NAN,
+        })
     }
 
-    /// Judge a push's friction from the move the models saw and plan with the running mean.
-    pub(super) fn learn_friction(&mut self, t: f64, number: usize, mut obs: PushObservation, moved: f64) {
-        let free_slide = moved - obs.travel;
-        obs.free_slide = Some(free_slide);
-        let Ok(Some(est)) = estimate_push(&self.cfg.estimation_model(), &obs) else { return };
-        let nominal = self.cfg.reaction.mu_static;
-        let f = self.cfg.friction_max_factor;
-        self.memory.friction_sum.0 += est.mu_static;
-        self.memory.friction_sum.1 += 1;
-        // The nominal counts as one estimate: a single push does not overrule it alone.
-        let mean = (nominal + self.memory.friction_sum.0) / (1 + self.memory.friction_sum.1) as f64;
-        // Within the per-push scatter of the nominal the estimate is no evidence against it.
-        let mu = if (mean / nominal - 1.0).abs() <= self.cfg.friction_dead_band { nominal } else { mean.clamp(nominal / f, nominal * f) };
-        let ratio = self.cfg.reaction.mu_kinetic / nominal;
-        if let Some(r) = &mut self.planner.reaction {
-            r.mu_static = mu;
-            r.mu_kinetic = ratio * mu;
+    /// Hand a judged push to the planning task's friction estimate: the stream as played
+    /// (empty: the trapezoid), then the job. Its answer comes back before the next plan's.
+    pub(super) fn learn_friction(&mut self, t: f64, mut job: FrictionJob, moved: f64, station: &mut dyn Station) {
+        job.moved = moved;
+        for &v in &self.played_stream {
+            self.plans.send(ToPlan::Stream(v));
         }
-        self.planner.energy.mu_kinetic = ratio * mu;
-        self.log.push(
-            t,
-            Event::FrictionEstimated(FrictionRecord {
-                number,
-                mu_static: est.mu_static,
-                from_force: est.from_force,
-                from_slide: est.from_slide,
-                force_weight: est.force_weight,
-                slide_weight: est.slide_weight,
-                peak_force: obs.peak_force,
-                free_slide,
-                velocity: obs.velocity,
-                planning_mu_static: mu,
-            }),
-        );
+        // A lost job only costs this push's estimate; the planner keeps the last value.
+        self.plans.send(ToPlan::Friction(job));
+        self.plan_here(t, station);
     }
 }

@@ -10,15 +10,20 @@
 //! hands them, nothing else. Points cross from acquisition to modelling, and models back,
 //! through two lock-free rings (`modelling`), so an executor on threads runs the
 //! [`Modeller`] on a thread of its own ([`Cycle::take_modeller`]) without changing this code.
+//! The push planner and the friction estimate, which may take longer than a servo period,
+//! travel with the modeller behind two more rings (`planning`): the servo asks for a plan
+//! and keeps following until it is there.
 
 mod drives;
 mod friction;
 mod modelling;
 mod plan;
+mod planning;
 pub mod plausibility;
 
 use modelling::ModelLink;
 pub use modelling::{Modeller, MODEL_HOLD_PERIODS, MODEL_STALL};
+use planning::{FrictionJob, FromPlan, PlanLink, ToPlan};
 
 use plan::{resonance_bandstop, shaped_move};
 
@@ -31,6 +36,7 @@ use crate::policy::verdict::Evaluation;
 use crate::policy::{self, slip, Decision, Memory, Now, PushKind, Rule};
 use crate::safety::{self, StopCategory};
 use plausibility::{Plausibility, Probe};
+use ringcenter_core::filter::Sos;
 use ringcenter_core::following::Follower;
 use ringcenter_core::geometry::roller::RollerTip;
 use ringcenter_core::geometry::validity::Decision as Validity;
@@ -39,7 +45,6 @@ use ringcenter_core::planning::adaptation::{Adaptation, Centre};
 use ringcenter_core::planning::compensation::CompensationConfig;
 use ringcenter_core::planning::planner::{FullPlan, Planner};
 use ringcenter_core::planning::push::surface_on_line;
-use ringcenter_core::planning::push_friction::PushObservation;
 use ringcenter_core::planning::spindle::SpindleRule;
 use ringcenter_core::planning::velocity::EnergyBalance;
 use ringcenter_hal::{Command, Feedback, HalError, Station, StationInfo};
@@ -92,6 +97,17 @@ struct PlannedPush {
     rule: Rule,
 }
 
+/// A push asked of the planning task and not yet answered: what it was asked from and when.
+#[derive(Debug, Clone, Copy)]
+struct PendingPlan {
+    request: u64,
+    before: Estimate,
+    kind: PushKind,
+    rule: Rule,
+    replan: bool,
+    since: f64,
+}
+
 /// The state of one centering cycle.
 pub struct Cycle {
     cfg: CycleConfig,
@@ -123,10 +139,11 @@ pub struct Cycle {
     /// A new model has been published since the servo last looked.
     fresh: bool,
     follower: Follower,
-    planner: Planner,
-    /// Pushes slower than this are played plain, m/s: the planner's model has the part keep
-    /// contact there, so there is no stiction resonance for the bandstop to take out.
-    shaping_min_velocity: f64,
+    /// The servo's ends of the rings to and from the planning task, and the push asked of it.
+    plans: PlanLink,
+    pending_plan: Option<PendingPlan>,
+    /// The bandstop the controlled moves are played through (the planner has its own copy).
+    shaping: Option<Sos>,
     spindle: SpindleRule,
     spindle_speed: f64,
     adaptation: Adaptation,
@@ -142,7 +159,7 @@ pub struct Cycle {
     /// trapezoid), for the friction estimate's model of the push.
     played_stream: Vec<f64>,
     /// A finished push waiting for its judgement to give a friction estimate.
-    pending_friction: Option<(usize, PushObservation)>,
+    pending_friction: Option<FrictionJob>,
     lost_since_theta: Option<f64>,
     search_exhausted_at: Option<f64>,
     fault: Option<Fault>,
@@ -181,7 +198,6 @@ impl Cycle {
         cfg.feasibility(&info)?;
         let estimator = RollerTip::new(cfg.method.build(&cfg.estimator).map_err(|e| e.to_string())?, cfg.roller_radius);
         cfg.validity.check().map_err(|e| e.to_string())?;
-        let (link, modeller) = modelling::channel(estimator, cfg.validity);
         let vmax = info.slide_max_velocity;
         let follower = Follower::new(cfg.follow_kp, cfg.follow_ki, cfg.follow_set_point, vmax);
         let shaping = if cfg.bandstop && cfg.part_mass >= cfg.bandstop_min_mass { resonance_bandstop(&cfg, &info)? } else { None };
@@ -203,6 +219,9 @@ impl Cycle {
             },
             shaping: shaping.as_ref().map(|(f, _)| f.clone()),
         };
+        let servo_shaping = planner.shaping.clone();
+        let (plans, push_planner) = planning::channel(&cfg, &info, planner, shaping.map_or(0.0, |(_, v)| v));
+        let (link, modeller) = modelling::channel(estimator, cfg.validity, push_planner);
         let spindle = SpindleRule {
             mu_static: cfg.mu_static,
             safety_factor: cfg.spindle_safety_factor,
@@ -229,8 +248,9 @@ impl Cycle {
             latest: None,
             fresh: false,
             follower,
-            planner,
-            shaping_min_velocity: shaping.map_or(0.0, |(_, v)| v),
+            plans,
+            pending_plan: None,
+            shaping: servo_shaping,
             spindle,
             spindle_speed: 0.0,
             adaptation,
@@ -287,11 +307,6 @@ impl Cycle {
     pub fn finished(&self) -> bool {
         self.result.is_some()
     }
-    /// Replace the planner (free-slide compensation, shaping): set before the cycle starts.
-    pub fn set_planner(&mut self, planner: Planner) {
-        self.planner = planner;
-    }
-
     fn enter(&mut self, t: f64, phase: Phase) {
         if self.phase != phase {
             self.phase = phase;
@@ -383,6 +398,7 @@ impl Cycle {
             return;
         }
         self.receive_models(t);
+        self.receive_plans(t, station);
         let tick = plausibility::Tick {
             t,
             phase: self.phase,
@@ -423,8 +439,9 @@ impl Cycle {
             self.fail(t, Fault::Collision { force_n: peak }, station);
         }
         // The modelling task has not answered for this long: it is stalled, and every model
-        // it might still bring is stale. The servo kept its period, so stop under control.
-        let waited = self.model_wait(t);
+        // or plan it might still bring is stale. The servo kept its period, so stop under
+        // control.
+        let waited = self.model_wait(t).max(self.plan_wait(t));
         if self.fault.is_none() && self.decided_at.is_none() && waited > MODEL_STALL {
             self.fail(t, Fault::PlanningOverrun { cost_s: waited }, station);
         }
@@ -568,7 +585,7 @@ impl Cycle {
                     let trapezoid = Command::SlideMove { target: p.plan.push.final_target, velocity: p.plan.push.push_velocity, accel: p.plan.push.accel };
                     // Shaped only if planned shaped (its lead holds the filter's lag); from the
                     // slide's actual position, so the stream ends on the final target.
-                    let cmd = match &self.planner.shaping {
+                    let cmd = match &self.shaping {
                         Some(filter) if p.plan.shaping_lag > 0.0 => shaped_move(filter, &p.plan, slide, &self.info).unwrap_or(trapezoid),
                         _ => trapezoid,
                     };
@@ -736,7 +753,8 @@ impl Cycle {
     /// plan as it is.
     fn on_model(&mut self, t: f64, station: &mut dyn Station, replan: bool) {
         let Some((e, decision)) = self.latest else { return };
-        if !decision.valid {
+        // While the planning task works on a push, the next decision waits for it.
+        if !decision.valid || self.pending_plan.is_some() {
             return;
         }
         if replan && self.planned.is_some_and(|p| matches!(p.kind, PushKind::Quantum { .. })) {
@@ -756,9 +774,9 @@ impl Cycle {
             }
             let moved = judge::moved(&push.before, &e);
             judge::learn(&self.cfg, &mut self.memory, &push, moved, angular_error);
-            if let Some((n, obs)) = self.pending_friction.take() {
-                if n == push.number {
-                    self.learn_friction(t, n, obs, moved);
+            if let Some(job) = self.pending_friction.take() {
+                if job.number == push.number {
+                    self.learn_friction(t, job, moved, station);
                 }
             }
             match self.adaptation.model_after_push(centre, self.pending_gap) {
@@ -841,16 +859,84 @@ impl Cycle {
         }
     }
 
-    /// Plan the push the policy asked for; with `replan`, replace the waiting plan only if the
-    /// new one starts ahead of the table.
+    /// Ask the planning task for the push the policy asked for. On the servo's own thread (the
+    /// virtual executor) the planner answers at once; on its own thread the answer comes in a
+    /// later tick ([`Cycle::receive_plans`]) while the servo keeps following.
     fn plan_push(&mut self, t: f64, e: Estimate, kind: PushKind, rule: Rule, replan: bool, station: &mut dyn Station) {
-        let planned = match kind {
-            PushKind::Quantum { beta } => self.plan_quantum(&e, beta),
-            PushKind::Plain { detour } => self.plan(&e, detour),
+        let job = match kind {
+            PushKind::Quantum { beta } => self.quantum_job(&e, beta),
+            PushKind::Plain { detour } => Ok(self.plain_job(&e, detour)),
         };
+        let request = self.plans.requested + 1;
+        let pending = PendingPlan { request, before: e, kind, rule, replan, since: t };
+        let mut job = match job {
+            Ok(job) => job,
+            Err(detail) => return self.take_plan(t, pending, Err(detail), station),
+        };
+        job.request = request;
+        if !self.plans.send(ToPlan::Push(job)) {
+            // No room: the planner has stopped taking jobs; it is stalled.
+            return self.fail(t, Fault::PlanningOverrun { cost_s: self.plan_wait(t) }, station);
+        }
+        self.plans.requested = request;
+        self.pending_plan = Some(pending);
+        self.plan_here(t, station);
+    }
+
+    /// With the planning task on the servo's thread (the virtual executor), let it answer now:
+    /// its events and the plan land where a planner called in place would put them.
+    fn plan_here(&mut self, t: f64, station: &mut dyn Station) {
+        if let Some(m) = &mut self.modeller {
+            m.poll_plans();
+            self.receive_plans(t, station);
+        }
+    }
+
+    /// Take the planning task's answers: friction estimates to the log, the plan asked for to
+    /// [`Cycle::take_plan`].
+    fn receive_plans(&mut self, t: f64, station: &mut dyn Station) {
+        while let Ok(answer) = self.plans.from_plan.pop() {
+            match answer {
+                FromPlan::Friction(record) => {
+                    if let Some(r) = record {
+                        self.log.push(t, Event::FrictionEstimated(r));
+                    }
+                }
+                FromPlan::Push { request, plan } => {
+                    if let Some(p) = self.pending_plan.filter(|p| p.request == request) {
+                        self.pending_plan = None;
+                        self.take_plan(t, p, plan, station);
+                    }
+                }
+            }
+        }
+    }
+
+    /// How long the push asked of the planning task has waited for its plan, s (0: none).
+    pub fn plan_wait(&self, t: f64) -> f64 {
+        self.pending_plan.map_or(0.0, |p| (t - p.since).max(0.0))
+    }
+
+    /// A job has gone to the planning task since the last call: an executor running it on a
+    /// thread of its own wakes that thread.
+    pub fn plan_requested(&mut self) -> bool {
+        self.plans.take_sent()
+    }
+
+    /// A plan is back: wait for its start angle, or, with `replan`, replace the waiting plan
+    /// only if the new one starts ahead of the table.
+    fn take_plan(&mut self, t: f64, p: PendingPlan, planned: Result<FullPlan, String>, station: &mut dyn Station) {
+        // The cycle has moved on while the planner worked (a fault, a verdict).
+        if self.fault.is_some() || self.decided_at.is_some() {
+            return;
+        }
         match planned {
             Ok(plan) => {
-                if replan {
+                if p.replan {
+                    // The push it would replace has started meanwhile.
+                    if self.phase != Phase::WaitPushAngle || self.planned.is_none() {
+                        return;
+                    }
                     // A start angle the table has just passed would cost a whole turn: the
                     // plan made from the shorter arc starts instead.
                     let ahead = (plan.push.theta_start - self.wait_prev_theta + PI).rem_euclid(TAU) - PI;
@@ -863,12 +949,12 @@ impl Cycle {
                 } else {
                     self.wait_prev_theta = f64::NAN;
                     self.replanned_at = f64::NAN;
-                    self.enter(t, if self.still_table(&e) { Phase::StopForPush } else { Phase::WaitPushAngle });
+                    self.enter(t, if self.still_table(&p.before) { Phase::StopForPush } else { Phase::WaitPushAngle });
                 }
-                self.planned = Some(PlannedPush { plan, before: e, kind, rule });
+                self.planned = Some(PlannedPush { plan, before: p.before, kind: p.kind, rule: p.rule });
             }
             // A replan that fails keeps the plan it would have replaced.
-            Err(_) if replan => {}
+            Err(_) if p.replan => {}
             Err(detail) => self.fail(t, Fault::Planning { detail }, station),
         }
     }

@@ -5,11 +5,15 @@
 //! servo's thread (the virtual executor, which polls it right after the servo) or on a thread
 //! of its own (the real-time executor) with the same code on both sides.
 //!
+//! The modelling task also carries the push planner ([`PushPlanner`], `planning`): the
+//! thesis's priority-2 work, which may take longer than a servo period, off the servo's tick.
+//!
 //! The servo keeps the bookkeeping that decides what the models mean (the window of points,
 //! the form map, teaching it): all of it is cheap and in order. The modeller holds the one
 //! part whose cost grows with the data, the estimator. Every request is answered, with or
 //! without a model, so the servo knows how far behind the modeller is.
 
+use super::planning::PushPlanner;
 use crate::events::Sample;
 use ringcenter_core::geometry::roller::RollerTip;
 use ringcenter_core::geometry::validity::{Band, Decision as Validity, Validity as ValidityRule};
@@ -65,8 +69,10 @@ pub(super) const TO_MODEL_CAPACITY: usize = 8192;
 /// Room for answers: the servo takes them every tick.
 pub(super) const FROM_MODEL_CAPACITY: usize = 256;
 
-/// The modelling task: the estimator and its validity rule, behind its two rings.
+/// The modelling task: the estimator and its validity rule, behind its two rings, and the
+/// push planner behind its own two.
 pub struct Modeller {
+    planner: PushPlanner,
     estimator: RollerTip<AnyEstimator>,
     validity: ValidityRule,
     generation: u32,
@@ -78,15 +84,16 @@ pub struct Modeller {
 
 impl Modeller {
     pub(super) fn new(
+        planner: PushPlanner,
         estimator: RollerTip<AnyEstimator>,
         validity: ValidityRule,
         input: rtrb::Consumer<ToModel>,
         output: rtrb::Producer<FromModel>,
     ) -> Modeller {
-        Modeller { estimator, validity, generation: 0, input, output, lost_answers: 0 }
+        Modeller { planner, estimator, validity, generation: 0, input, output, lost_answers: 0 }
     }
 
-    /// Work through every message waiting; returns the number of fits made.
+    /// Work through every model request waiting; returns the number of fits made.
     pub fn poll(&mut self) -> usize {
         let mut fits = 0;
         while let Ok(msg) = self.input.pop() {
@@ -120,14 +127,19 @@ impl Modeller {
         fits
     }
 
-    /// Is a message waiting?
+    /// Work through every planning job waiting; returns the number done.
+    pub fn poll_plans(&mut self) -> usize {
+        self.planner.poll()
+    }
+
+    /// Is a message waiting, for the estimator or the planner?
     pub fn has_work(&self) -> bool {
-        !self.input.is_empty()
+        !self.input.is_empty() || self.planner.has_work()
     }
 
     /// Answers lost because the servo stopped taking them.
     pub fn lost_answers(&self) -> u64 {
-        self.lost_answers
+        self.lost_answers + self.planner.lost_answers()
     }
 }
 
@@ -175,10 +187,10 @@ impl ModelLink {
     }
 }
 
-/// The two rings of one cycle: the servo's link and the modeller.
-pub(super) fn channel(estimator: RollerTip<AnyEstimator>, validity: ValidityRule) -> (ModelLink, Modeller) {
+/// The two rings of one cycle: the servo's link and the modeller (with the planner).
+pub(super) fn channel(estimator: RollerTip<AnyEstimator>, validity: ValidityRule, planner: PushPlanner) -> (ModelLink, Modeller) {
     let (to_model, input) = rtrb::RingBuffer::new(TO_MODEL_CAPACITY);
     let (output, from_model) = rtrb::RingBuffer::new(FROM_MODEL_CAPACITY);
     let link = ModelLink { to_model, from_model, generation: 0, requested: 0, answered: 0, waiting_since: None, dropped: 0 };
-    (link, Modeller::new(estimator, validity, input, output))
+    (link, Modeller::new(planner, estimator, validity, input, output))
 }

@@ -1,14 +1,14 @@
-//! Turning the policy's decision into a push plan: the planner's input from the model, the
-//! learnt form and the cycle's adaptation; the start velocity of the following slide; the
-//! heavy part's quantum push; the bandstop shaping of the controlled move.
+//! Turning the policy's decision into a planning job: the planner's input from the model, the
+//! learnt form and the cycle's adaptation, for a push to the centre or the heavy part's
+//! quantum push (the planning task plans it: `planning`); the bandstop shaping of the
+//! controlled move.
 
+use super::planning::{PushJob, Setup};
 use super::{Cycle, PlannedPush};
 use crate::config::CycleConfig;
 use crate::events::PushPlanRecord;
 use ringcenter_core::geometry::Estimate;
-use ringcenter_core::planning::compensation::CompensationConfig;
-use ringcenter_core::planning::planner::{FullPlan, PlanInput, Planner};
-use ringcenter_core::planning::push::surface_on_line;
+use ringcenter_core::planning::planner::{FullPlan, PlanInput};
 use ringcenter_hal::{Command, StationInfo};
 use std::f64::consts::{PI, TAU};
 
@@ -36,44 +36,16 @@ impl Cycle {
         }
     }
 
-    /// Plan from a model: once with the slide at rest, then again with the following
-    /// velocity the slide will have at the planned start angle.
-    pub(super) fn plan(&self, e: &Estimate, detour: f64) -> Result<FullPlan, String> {
-        let plan = self.plan_shaped(e, detour, true)?;
-        let Some(filter) = &self.planner.shaping else { return Ok(plan) };
-        // Shape only pushes fast enough for the part to leave the pusher in the planner's model:
-        // the bandstop is there for that stiction resonance, and below it (the heavy part's
-        // fine pushes) the shaped move only adds its lag to the timing. Shaped, part 4's fine
-        // pushes went 0.72 deg off their aim (median, 50 cycles) against 0.44 deg plain.
-        // And the lead absorbs the filter's lag only if the shaped profile is what will be
-        // played: one the slide cannot follow (acceleration or speed over its limits, the
-        // fastest first pushes) is planned and played plain, so the lead and the move agree.
-        if plan.push.push_velocity < self.shaping_min_velocity || shaped_move(filter, &plan, plan.push.jump_in_target, &self.info).is_none() {
-            return self.plan_shaped(e, detour, false);
-        }
-        Ok(plan)
-    }
-
-    /// [`Cycle::plan`], through the bandstop if `shape` and the part has one.
-    pub(super) fn plan_shaped(&self, e: &Estimate, detour: f64, shape: bool) -> Result<FullPlan, String> {
+    /// The planning job for a push to the centre from model `e` (its input; the planning task
+    /// plans it with the slide at rest, then with the following velocity the slide will have
+    /// at the planned start angle, shaped where the shaped move is playable).
+    pub(super) fn plain_job(&self, e: &Estimate, detour: f64) -> PushJob {
         // A model known to a few um lets a small push jump in much closer than the thesis's
         // fixed 500 um, which at a slow push velocity would cost most of a second.
         let band = self.latest.map_or(f64::INFINITY, |(_, d)| d.band);
-        let mut planner = self.planner.clone();
-        if !shape {
-            planner.shaping = None;
-        }
-        planner.moves.safety_gap = (0.25 * e.offset + 10.0 * band + 10e-6).clamp(self.cfg.safety_gap_min, self.cfg.moves.safety_gap);
-        if planner.shaping.is_some() {
-            // The filter shapes the command from its first sample: meet the part in its start.
-            planner.moves.safety_gap = self.cfg.safety_gap_min.max(3.0 * band);
-        }
+        let gap = (0.25 * e.offset + 10.0 * band + 10e-6).clamp(self.cfg.safety_gap_min, self.cfg.moves.safety_gap);
+        let shaped_gap = self.cfg.safety_gap_min.max(3.0 * band);
         let fine_velocity = self.cfg.fine_velocity.filter(|_| self.cfg.fixed_velocity.is_none() && e.offset < self.cfg.fine_below);
-        if fine_velocity.is_some() {
-            // The fine velocity is chosen against stick-slip: compensation keeps its
-            // distance rule but must not slow the push back into the staircase.
-            planner.compensation.velocity = false;
-        }
         let input = PlanInput {
             offset: e.offset,
             direction: e.direction,
@@ -91,39 +63,17 @@ impl Cycle {
             // Long pushes are scaled by the part's measured response; short ones learn P.
             response: if e.offset > self.cfg.adaptation_config.learn_below { self.adaptation.response() } else { 1.0 },
         };
-        self.plan_with_start_velocity(&planner, input, e.offset, e.radius)
+        let setup = Setup::Plain { gap, shaped_gap, fine: fine_velocity.is_some() };
+        PushJob { request: 0, input, offset: e.offset, radius: e.radius, setup }
     }
 
-    /// Plan `input` once with the slide at rest, then again with the velocity the following
-    /// slide will have when the push starts: the surface on the line at world angle psi is
-    /// x(psi) and moves at dx/dpsi * dpsi/dt with dpsi/dt = -w, i.e. toward the axis at
-    /// dx/dpsi * w. `offset` and `radius` are the circle the pusher meets.
-    pub(super) fn plan_with_start_velocity(&self, planner: &Planner, mut input: PlanInput, offset: f64, radius: f64) -> Result<FullPlan, String> {
-        let first = planner.plan(&input).map_err(|x| x.to_string())?;
-        let psi = first.push.lead_angle;
-        let h = 1e-6;
-        let dx = (surface_on_line(offset, radius, psi + h) - surface_on_line(offset, radius, psi - h)) / (2.0 * h);
-        input.start_velocity = dx * input.theta_rate;
-        planner.replan_start(&input, &first).map_err(|x| x.to_string())
-    }
-
-    /// Plan a one-quantum push whose contact comes at table angle phi + beta: the part moves
-    /// along -(phi + beta). The planner sees a centre at that direction with the offset's
-    /// component along it (the surface the pusher meets is there to a few nm at these
-    /// offsets), no compensation, the quantum velocity, and a travel past contact fixed by
-    /// the running-offset term.
-    pub(super) fn plan_quantum(&self, e: &Estimate, beta: f64) -> Result<FullPlan, String> {
+    /// The planning job for a one-quantum push whose contact comes at table angle phi + beta:
+    /// the part moves along -(phi + beta). The planner sees a centre at that direction with
+    /// the offset's component along it (the surface the pusher meets is there to a few nm at
+    /// these offsets), no compensation, the quantum velocity, and a travel past contact fixed
+    /// by the running-offset term.
+    pub(super) fn quantum_job(&self, e: &Estimate, beta: f64) -> Result<PushJob, String> {
         let q = self.cfg.quantum.ok_or_else(|| "no quantum push configured".to_string())?;
-        let mut planner = self.planner.clone();
-        planner.reaction = None;
-        planner.compensation = CompensationConfig::OFF;
-        // A quantum push is played plain: its move is one breakaway jump, with no sustained
-        // sliding for the bandstop to smooth, and it lands where the jump's moment puts it,
-        // not where the shaped profile's delayed centroid (the lag the lead absorbs) would.
-        // Shaped, the centre-aimed quantum pushes of 50 part-4 cycles landed at a median 2.61
-        // um from the axis (36 % within 2 um) against 1.69 um (62 %) plain (docs/cycle.md).
-        planner.shaping = None;
-        planner.moves.safety_gap = self.cfg.safety_gap_min;
         let direction = e.direction + beta;
         let offset = (e.offset * beta.cos()).max(0.0);
         let input = PlanInput {
@@ -138,7 +88,7 @@ impl Cycle {
             fixed_velocity: Some(q.velocity),
             response: 1.0,
         };
-        self.plan_with_start_velocity(&planner, input, offset, e.radius)
+        Ok(PushJob { request: 0, input, offset, radius: e.radius, setup: Setup::Quantum { gap: self.cfg.safety_gap_min } })
     }
 
     /// The part's form error where the outline faces table direction `at`, m: from the form

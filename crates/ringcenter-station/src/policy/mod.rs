@@ -151,8 +151,6 @@ pub struct Memory {
     /// The newest model of a quarter turn or more since the last push (the slip check's
     /// reference).
     pub last_model_without_push: Option<Estimate>,
-    /// Sum and count of this cycle's friction estimates.
-    pub friction_sum: (f64, usize),
 }
 
 impl Memory {
@@ -168,7 +166,6 @@ impl Memory {
             thrown_across: 0,
             grown: 0,
             last_model_without_push: None,
-            friction_sum: (0.0, 0),
         }
     }
 }
