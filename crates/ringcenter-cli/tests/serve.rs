@@ -161,3 +161,19 @@ fn serve_records_every_finished_cycle_in_the_store() {
     drop(s);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The servo thread allocates nothing in a cycle (issue 14): the binary counts the servo
+/// thread's allocations with its counting allocator. Part 4's controlled moves are streamed
+/// through the bandstop (the buffers come with the plans) and part 1's plans are the costliest;
+/// both are planned on the modelling thread.
+#[test]
+fn the_servo_thread_allocates_nothing_in_a_cycle() {
+    for (part, seed) in [("thesis-part-1", "2"), ("thesis-part-4", "1")] {
+        let out = ringcenter(&["jitter", "--cycle", part, "--speed", "20", "--seed", seed, "--json"]);
+        assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(v["verdict"], "ok", "{v}");
+        assert_eq!(v["timing"]["servo_allocations"], 0, "{part}: {}", v["timing"]);
+        assert!(v["timing"]["plan_task"]["count"].as_u64().unwrap() >= 2, "{part}: {}", v["timing"]);
+    }
+}

@@ -116,7 +116,14 @@ pub struct ReferenceGenerator {
     acc: f64,
     mode: Mode,
     done: bool,
+    /// The last stream's queue, emptied, kept for the next: a board's stream buffer is
+    /// allocated once, and so is this one (a servo thread that plays a stream allocates
+    /// nothing once the queue has held the longest stream).
+    spare: VecDeque<f64>,
 }
+
+/// Samples of room the first stream queue is made with (4 s at 1 kHz).
+const STREAM_ROOM: usize = 4096;
 
 /// What the generator reports about its current activity (mirrors the hardware's modes).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -133,7 +140,21 @@ pub enum ReferenceMode {
 impl ReferenceGenerator {
     /// At rest, holding `pos`.
     pub fn new(pos: f64) -> Self {
-        ReferenceGenerator { pos, vel: 0.0, acc: 0.0, mode: Mode::Hold, done: true }
+        ReferenceGenerator { pos, vel: 0.0, acc: 0.0, mode: Mode::Hold, done: true, spare: VecDeque::with_capacity(STREAM_ROOM) }
+    }
+
+    /// At rest again, holding `pos`, with the stream queue kept.
+    pub fn reset(&mut self, pos: f64) {
+        self.set_mode(Mode::Hold);
+        *self = ReferenceGenerator { pos, vel: 0.0, acc: 0.0, mode: Mode::Hold, done: true, spare: std::mem::take(&mut self.spare) };
+    }
+
+    /// Change mode, keeping a stream's queue for the next stream.
+    fn set_mode(&mut self, mode: Mode) {
+        if let Mode::Stream { mut queue, .. } = std::mem::replace(&mut self.mode, mode) {
+            queue.clear();
+            self.spare = queue;
+        }
     }
     pub fn position(&self) -> f64 {
         self.pos
@@ -171,7 +192,7 @@ impl ReferenceGenerator {
         if self.mode == Mode::Disabled {
             return;
         }
-        self.mode = Mode::Velocity { target, accel };
+        self.set_mode(Mode::Velocity { target, accel });
         self.done = true;
     }
     /// Trapezoidal move from the present state to rest at `target`.
@@ -180,7 +201,7 @@ impl ReferenceGenerator {
             return;
         }
         let profile = Trapezoid::new(self.pos, self.vel, target, vmax, accel);
-        self.mode = Mode::Move { profile, elapsed: 0.0 };
+        self.set_mode(Mode::Move { profile, elapsed: 0.0 });
         self.done = false;
     }
     /// Append velocity samples played one per `period`; starts from the present velocity.
@@ -189,8 +210,9 @@ impl ReferenceGenerator {
             Mode::Disabled => {}
             Mode::Stream { queue, .. } => queue.extend(samples.iter().copied()),
             _ => {
-                let queue: VecDeque<f64> = samples.iter().copied().collect();
-                self.mode = Mode::Stream { queue, period, from: self.vel, into: 0.0 };
+                let mut queue = std::mem::take(&mut self.spare);
+                queue.extend(samples.iter().copied());
+                self.set_mode(Mode::Stream { queue, period, from: self.vel, into: 0.0 });
                 self.done = false;
             }
         }
@@ -200,7 +222,7 @@ impl ReferenceGenerator {
         if self.mode == Mode::Disabled {
             return;
         }
-        self.mode = Mode::Stopping { decel, then_disable };
+        self.set_mode(Mode::Stopping { decel, then_disable });
     }
 
     /// Advance by `dt`, integrating exactly under piecewise-constant acceleration.
@@ -227,7 +249,7 @@ impl ReferenceGenerator {
                     self.vel = v;
                     self.acc = a;
                     if *elapsed >= profile.duration() {
-                        self.mode = Mode::Hold;
+                        self.set_mode(Mode::Hold);
                         self.done = true;
                     }
                     0.0
@@ -237,7 +259,7 @@ impl ReferenceGenerator {
                         // Ran dry: a profile should end at rest; if not, stop at the rate
                         // its last step implied rather than jump.
                         self.done = true;
-                        self.mode = if self.vel == 0.0 { Mode::Hold } else { Mode::Stopping { decel: f64::INFINITY, then_disable: false } };
+                        self.set_mode(if self.vel == 0.0 { Mode::Hold } else { Mode::Stopping { decel: f64::INFINITY, then_disable: false } });
                         left
                     }
                     Some(v_next) => {
@@ -268,7 +290,7 @@ impl ReferenceGenerator {
                     };
                     if self.vel == 0.0 {
                         self.done = true;
-                        self.mode = if then_disable { Mode::Disabled } else { Mode::Hold };
+                        self.set_mode(if then_disable { Mode::Disabled } else { Mode::Hold });
                     }
                     if rest > 0.0 && self.vel == 0.0 {
                         rest

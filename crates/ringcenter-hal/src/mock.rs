@@ -88,7 +88,8 @@ impl Station for MockStation {
     }
     fn activate(&mut self) -> Result<(), HalError> {
         self.state = self.state.after("activate")?;
-        self.slide = ReferenceGenerator::new(self.slide.position());
+        let at = self.slide.position();
+        self.slide.reset(at);
         self.watchdog.arm(self.time);
         Ok(())
     }

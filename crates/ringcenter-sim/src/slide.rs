@@ -79,7 +79,7 @@ impl MotionBoard {
 
     /// Re-centre the loop on the present position (after activation or a reset).
     pub fn reset(&mut self, position: f64) {
-        self.reference = ReferenceGenerator::new(position);
+        self.reference.reset(position);
         self.xf = position;
         self.vf = 0.0;
         self.integral = 0.0;

@@ -12,13 +12,40 @@ use ringcenter_hal::{Command, Feedback, HalError, Lifecycle, Station, StationInf
 /// shadow of the drives.
 pub(super) struct Tap<'a> {
     inner: &'a mut dyn Station,
-    pub sent: Vec<Command>,
+    pub sent: Sent,
+}
+
+/// The commands a task sent, for the shadow: each command but a stream as it was, a stream's
+/// samples in one buffer (kept between ticks, so copying them allocates nothing once it has
+/// held the longest stream).
+#[derive(Debug, Default)]
+pub(super) struct Sent {
+    pub commands: Vec<Accepted>,
+    pub samples: Vec<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub(super) enum Accepted {
+    Command(Command),
+    /// A `SlideStream` whose samples are `samples[from..to]`.
+    Stream {
+        from: usize,
+        to: usize,
+    },
+}
+
+impl Sent {
+    /// Room for this many commands and stream samples.
+    pub fn with_capacity(commands: usize, samples: usize) -> Sent {
+        Sent { commands: Vec::with_capacity(commands), samples: Vec::with_capacity(samples) }
+    }
 }
 
 impl<'a> Tap<'a> {
     /// `sent` is a buffer to reuse (emptied first).
-    pub fn new(inner: &'a mut dyn Station, mut sent: Vec<Command>) -> Self {
-        sent.clear();
+    pub fn new(inner: &'a mut dyn Station, mut sent: Sent) -> Self {
+        sent.commands.clear();
+        sent.samples.clear();
         Tap { inner, sent }
     }
 }
@@ -46,10 +73,21 @@ impl Station for Tap<'_> {
         self.inner.read()
     }
     fn command(&mut self, cmd: Command) -> Result<(), HalError> {
-        // Only a stream carries data worth a copy; the rest are a few numbers.
-        let kept = cmd.clone();
-        self.inner.command(cmd)?;
-        self.sent.push(kept);
+        let kept = match &cmd {
+            Command::SlideStream { velocities } => {
+                let from = self.sent.samples.len();
+                self.sent.samples.extend_from_slice(velocities);
+                Accepted::Stream { from, to: self.sent.samples.len() }
+            }
+            other => Accepted::Command(other.clone()),
+        };
+        if let Err(e) = self.inner.command(cmd) {
+            if let Accepted::Stream { from, .. } = kept {
+                self.sent.samples.truncate(from);
+            }
+            return Err(e);
+        }
+        self.sent.commands.push(kept);
         Ok(())
     }
     fn heartbeat(&mut self) -> Result<(), HalError> {
@@ -112,7 +150,7 @@ impl Shadow {
     /// Start from the first reading: the board's reference starts at the carriage's position
     /// on activation, the spindle at rest.
     pub fn start(&mut self, t: f64, slide: f64, spindle_angle: f64) {
-        self.slide = ReferenceGenerator::new(slide);
+        self.slide.reset(slide);
         self.spindle = SpindleRamp { angle: spindle_angle, ..SpindleRamp::default() };
         self.time = t;
     }
@@ -131,6 +169,11 @@ impl Shadow {
         }
     }
 
+    /// A `SlideStream` of these samples the station accepted.
+    pub fn streamed(&mut self, samples: &[f64], info: &StationInfo) {
+        self.slide.stream(samples, info.stream_period);
+    }
+
     /// A command the station accepted.
     pub fn commanded(&mut self, cmd: &Command, info: &StationInfo) {
         match cmd {
@@ -140,7 +183,7 @@ impl Shadow {
             }
             Command::SlideVelocity { velocity, accel } => self.slide.set_velocity(*velocity, *accel),
             Command::SlideMove { target, velocity, accel } => self.slide.move_to(*target, *velocity, *accel),
-            Command::SlideStream { velocities } => self.slide.stream(velocities, info.stream_period),
+            Command::SlideStream { velocities } => self.streamed(velocities, info),
             Command::SlideStop { decel } => self.slide.stop(*decel, false),
             Command::EStop => {
                 self.estopped = true;
@@ -226,11 +269,16 @@ mod tests {
         let mut m = MockStation::new(MockStation::thesis_info(), 0.2);
         m.configure().unwrap();
         m.activate().unwrap();
-        let mut tap = Tap::new(&mut m, vec![Command::EStop]);
-        assert!(tap.sent.is_empty(), "the buffer starts empty");
+        let mut old = Sent::with_capacity(4, 16);
+        old.commands.push(Accepted::Command(Command::EStop));
+        old.samples.push(1.0);
+        let mut tap = Tap::new(&mut m, old);
+        assert!(tap.sent.commands.is_empty() && tap.sent.samples.is_empty(), "the buffer starts empty");
         tap.command(Command::SpindleSpeed { speed: 1.0, accel: 1.0 }).unwrap();
         assert!(tap.command(Command::SpindleSpeed { speed: 1e9, accel: 1.0 }).is_err());
-        assert_eq!(tap.sent, vec![Command::SpindleSpeed { speed: 1.0, accel: 1.0 }]);
+        tap.command(Command::SlideStream { velocities: vec![-1e-3, -2e-3, 0.0] }).unwrap();
+        assert_eq!(tap.sent.commands, vec![Accepted::Command(Command::SpindleSpeed { speed: 1.0, accel: 1.0 }), Accepted::Stream { from: 0, to: 3 }]);
+        assert_eq!(tap.sent.samples, vec![-1e-3, -2e-3, 0.0]);
     }
 
     #[test]

@@ -34,13 +34,10 @@ impl Cycle {
         })
     }
 
-    /// Hand a judged push to the planning task's friction estimate: the stream as played
-    /// (empty: the trapezoid), then the job. Its answer comes back before the next plan's.
+    /// Hand a judged push to the planning task's friction estimate (it has the push's stream
+    /// as played). Its answer comes back before the next plan's.
     pub(super) fn learn_friction(&mut self, t: f64, mut job: FrictionJob, moved: f64, station: &mut dyn Station) {
         job.moved = moved;
-        for &v in &self.played_stream {
-            self.plans.send(ToPlan::Stream(v));
-        }
         // A lost job only costs this push's estimate; the planner keeps the last value.
         self.plans.send(ToPlan::Friction(job));
         self.plan_here(t, station);

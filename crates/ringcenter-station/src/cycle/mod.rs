@@ -97,6 +97,10 @@ struct PlannedPush {
     rule: Rule,
 }
 
+/// Stream samples the cycle keeps room for up front (4 s at 1 kHz: the longest controlled move
+/// of the thesis parts is under 2 s).
+const STREAM_SAMPLES: usize = 4096;
+
 /// A push asked of the planning task and not yet answered: what it was asked from and when.
 #[derive(Debug, Clone, Copy)]
 struct PendingPlan {
@@ -155,9 +159,9 @@ pub struct Cycle {
     memory: Memory,
     /// The last rule logged as `Decided` (cleared when a push starts).
     last_rule: Option<Rule>,
-    /// The controlled move's stream as played, slide speed toward the part (empty: the
-    /// trapezoid), for the friction estimate's model of the push.
-    played_stream: Vec<f64>,
+    /// The buffer the next shaped controlled move's stream is written into (the planning
+    /// task sends it with the plan: the servo does not allocate it).
+    stream_buffer: Vec<f64>,
     /// A finished push waiting for its judgement to give a friction estimate.
     pending_friction: Option<FrictionJob>,
     lost_since_theta: Option<f64>,
@@ -171,7 +175,7 @@ pub struct Cycle {
     /// Every sensor's plausibility checks and the shadow of the drives they compare with.
     plausibility: Plausibility,
     /// The commands of the present task, for the shadow (a buffer kept between ticks).
-    sent: Vec<Command>,
+    sent: drives::Sent,
     /// The stop in progress (IEC 60204-1 category), once a fault is found.
     stop: Option<StopCategory>,
     /// The present window's first model over half a turn or more (the uncertainty's drift
@@ -260,7 +264,7 @@ impl Cycle {
             awaiting_judgement: None,
             memory: Memory::new(&cfg),
             last_rule: None,
-            played_stream: Vec::new(),
+            stream_buffer: Vec::new(),
             pending_friction: None,
             lost_since_theta: None,
             search_exhausted_at: None,
@@ -269,7 +273,7 @@ impl Cycle {
             verdict: None,
             last_valid: None,
             half_turn: None,
-            sent: Vec::with_capacity(8),
+            sent: drives::Sent::with_capacity(8, STREAM_SAMPLES),
             stop: None,
             result: None,
             start_slide: 0.0,
@@ -387,10 +391,14 @@ impl Cycle {
     fn tapped(&mut self, t: f64, station: &mut dyn Station, task: impl FnOnce(&mut Cycle, &mut dyn Station)) {
         let mut tap = drives::Tap::new(station, std::mem::take(&mut self.sent));
         task(self, &mut tap);
-        for cmd in &tap.sent {
-            self.plausibility.commanded(t, cmd, &self.info);
+        let sent = tap.sent;
+        for accepted in &sent.commands {
+            match accepted {
+                drives::Accepted::Command(cmd) => self.plausibility.commanded(t, cmd, &self.info),
+                drives::Accepted::Stream { from, to } => self.plausibility.streamed(t, &sent.samples[*from..*to], &self.info),
+            }
         }
-        self.sent = tap.sent;
+        self.sent = sent;
     }
 
     fn servo_tick(&mut self, t: f64, fb: &Feedback, station: &mut dyn Station) {
@@ -586,13 +594,17 @@ impl Cycle {
                     // Shaped only if planned shaped (its lead holds the filter's lag); from the
                     // slide's actual position, so the stream ends on the final target.
                     let cmd = match &self.shaping {
-                        Some(filter) if p.plan.shaping_lag > 0.0 => shaped_move(filter, &p.plan, slide, &self.info).unwrap_or(trapezoid),
+                        Some(filter) if p.plan.shaping_lag > 0.0 => {
+                            shaped_move(filter, &p.plan, slide, &self.info, std::mem::take(&mut self.stream_buffer)).unwrap_or(trapezoid)
+                        }
                         _ => trapezoid,
                     };
                     // What the friction estimate's model of this push will follow.
-                    self.played_stream.clear();
+                    self.plans.send(ToPlan::MoveStarted);
                     if let Command::SlideStream { velocities } = &cmd {
-                        self.played_stream.extend(velocities.iter().map(|v| -v));
+                        for v in velocities {
+                            self.plans.send(ToPlan::Stream(-v));
+                        }
                     }
                     if self.command(t, station, cmd) {
                         self.enter(t, Phase::ControlledMove);
@@ -871,7 +883,7 @@ impl Cycle {
         let pending = PendingPlan { request, before: e, kind, rule, replan, since: t };
         let mut job = match job {
             Ok(job) => job,
-            Err(detail) => return self.take_plan(t, pending, Err(detail), station),
+            Err(detail) => return self.take_plan(t, pending, Err(detail), Vec::new(), station),
         };
         job.request = request;
         if !self.plans.send(ToPlan::Push(job)) {
@@ -902,10 +914,10 @@ impl Cycle {
                         self.log.push(t, Event::FrictionEstimated(r));
                     }
                 }
-                FromPlan::Push { request, plan } => {
+                FromPlan::Push { request, plan, stream_buffer } => {
                     if let Some(p) = self.pending_plan.filter(|p| p.request == request) {
                         self.pending_plan = None;
-                        self.take_plan(t, p, plan, station);
+                        self.take_plan(t, p, plan, stream_buffer, station);
                     }
                 }
             }
@@ -925,7 +937,7 @@ impl Cycle {
 
     /// A plan is back: wait for its start angle, or, with `replan`, replace the waiting plan
     /// only if the new one starts ahead of the table.
-    fn take_plan(&mut self, t: f64, p: PendingPlan, planned: Result<FullPlan, String>, station: &mut dyn Station) {
+    fn take_plan(&mut self, t: f64, p: PendingPlan, planned: Result<FullPlan, String>, stream_buffer: Vec<f64>, station: &mut dyn Station) {
         // The cycle has moved on while the planner worked (a fault, a verdict).
         if self.fault.is_some() || self.decided_at.is_some() {
             return;
@@ -952,6 +964,7 @@ impl Cycle {
                     self.enter(t, if self.still_table(&p.before) { Phase::StopForPush } else { Phase::WaitPushAngle });
                 }
                 self.planned = Some(PlannedPush { plan, before: p.before, kind: p.kind, rule: p.rule });
+                self.stream_buffer = stream_buffer;
             }
             // A replan that fails keeps the plan it would have replaced.
             Err(_) if p.replan => {}

@@ -117,6 +117,9 @@ impl Cycle {
     }
 }
 
+/// Room after the shaped profile for the filter's ring-down, samples.
+const STREAM_TAIL: usize = 4096;
+
 /// The bandstop around the stiction resonance the planner's reaction model predicts for the
 /// part (ratio 4, at the stream rate) and the slowest push velocity at which that model has
 /// the part lose contact (m/s), or None if it predicts no resonance (the part keeps contact).
@@ -131,12 +134,14 @@ pub(super) fn resonance_bandstop(cfg: &CycleConfig, info: &StationInfo) -> Resul
 }
 
 /// The controlled move from `slide` to the plan's final target as a streamed velocity profile
-/// shaped through `filter`; None (play the trapezoid) if the shaped profile would need more
-/// acceleration than the slide has.
-pub(super) fn shaped_move(filter: &ringcenter_core::filter::Sos, plan: &FullPlan, slide: f64, info: &StationInfo) -> Option<Command> {
+/// shaped through `filter`, written into `out` (a buffer with room for it allocates nothing);
+/// None (play the trapezoid) if the shaped profile would need more acceleration than the slide
+/// has.
+pub(super) fn shaped_move(filter: &ringcenter_core::filter::Sos, plan: &FullPlan, slide: f64, info: &StationInfo, mut out: Vec<f64>) -> Option<Command> {
     use ringcenter_core::filter::{grid_push_profile, shape_push};
     let grid = grid_push_profile(plan.push.final_target - slide, plan.push.push_velocity, plan.push.accel, info.stream_period).ok()?;
-    let mut out = vec![0.0; grid.len() + 4096];
+    out.clear();
+    out.resize(grid.len() + STREAM_TAIL, 0.0);
     let summary = shape_push(filter, &grid, &mut out).ok()?;
     if summary.max_accel > info.slide_max_accel || summary.max_velocity.abs().max(summary.min_velocity.abs()) > info.slide_max_velocity {
         return None;

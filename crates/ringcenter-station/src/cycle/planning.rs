@@ -26,8 +26,10 @@ use ringcenter_hal::StationInfo;
 /// Messages from the servo, in order.
 #[derive(Debug, Clone, Copy)]
 pub(super) enum ToPlan {
+    /// A controlled move begins: its stream as played follows (none: the trapezoid).
+    MoveStarted,
     /// One value of the controlled move's stream as played (slide speed toward the part,
-    /// m/s), for the friction job that follows.
+    /// m/s), for the friction job about that push.
     Stream(f64),
     Friction(FrictionJob),
     Push(PushJob),
@@ -76,13 +78,16 @@ pub(super) enum Setup {
 /// Answers, in the order of the jobs.
 #[derive(Debug, Clone)]
 pub(super) enum FromPlan {
-    Push {
-        request: u64,
-        plan: Result<FullPlan, String>,
-    },
+    /// The plan, and for a shaped one an empty buffer with room for its stream (the servo
+    /// writes the stream when the controlled move starts, from the slide's position then,
+    /// without allocating).
+    Push { request: u64, plan: Result<FullPlan, String>, stream_buffer: Vec<f64> },
     /// The friction estimate of a push (None: the push told it nothing).
     Friction(Option<FrictionRecord>),
 }
+
+/// Samples of room beyond the planned stream's in the buffer the servo writes it into.
+const STREAM_SLACK: usize = 64;
 
 /// Room for a controlled move's stream (about 20 s at 1 kHz) and the jobs around it.
 pub(super) const TO_PLAN_CAPACITY: usize = 1 << 15;
@@ -108,7 +113,7 @@ pub struct PushPlanner {
     friction: FrictionRule,
     /// The friction estimates so far: their sum and count.
     friction_sum: (f64, usize),
-    /// The stream of the push the next friction job is about.
+    /// The stream of the last controlled move, which the next friction job is about.
     stream: Vec<f64>,
     input: rtrb::Consumer<ToPlan>,
     output: rtrb::Producer<FromPlan>,
@@ -121,16 +126,22 @@ impl PushPlanner {
         let mut jobs = 0;
         while let Ok(msg) = self.input.pop() {
             let answer = match msg {
+                ToPlan::MoveStarted => {
+                    self.stream.clear();
+                    continue;
+                }
                 ToPlan::Stream(v) => {
                     self.stream.push(v);
                     continue;
                 }
-                ToPlan::Friction(job) => {
-                    let record = self.learn_friction(&job);
-                    self.stream.clear();
-                    FromPlan::Friction(record)
+                ToPlan::Friction(job) => FromPlan::Friction(self.learn_friction(&job)),
+                ToPlan::Push(job) => {
+                    let (plan, stream_buffer) = match self.plan(&job) {
+                        Ok((plan, buffer)) => (Ok(plan), buffer),
+                        Err(e) => (Err(e), Vec::new()),
+                    };
+                    FromPlan::Push { request: job.request, plan, stream_buffer }
                 }
-                ToPlan::Push(job) => FromPlan::Push { request: job.request, plan: self.plan(&job) },
             };
             jobs += 1;
             if self.output.push(answer).is_err() {
@@ -149,7 +160,8 @@ impl PushPlanner {
         self.lost_answers
     }
 
-    fn plan(&self, job: &PushJob) -> Result<FullPlan, String> {
+    /// The plan, and a buffer for its stream if it is shaped (empty otherwise).
+    fn plan(&self, job: &PushJob) -> Result<(FullPlan, Vec<f64>), String> {
         match job.setup {
             Setup::Quantum { gap } => {
                 let mut planner = self.planner.clone();
@@ -163,11 +175,11 @@ impl PushPlanner {
                 // 1.69 um (62 %) plain (docs/cycle.md).
                 planner.shaping = None;
                 planner.moves.safety_gap = gap;
-                plan_with_start_velocity(&planner, job)
+                Ok((plan_with_start_velocity(&planner, job)?, Vec::new()))
             }
             Setup::Plain { gap, shaped_gap, fine } => {
                 let plan = self.plain(job, true, gap, shaped_gap, fine)?;
-                let Some(filter) = &self.planner.shaping else { return Ok(plan) };
+                let Some(filter) = &self.planner.shaping else { return Ok((plan, Vec::new())) };
                 // Shape only pushes fast enough for the part to leave the pusher in the
                 // planner's model: the bandstop is there for that stiction resonance, and below
                 // it (the heavy part's fine pushes) the shaped move only adds its lag to the
@@ -176,10 +188,20 @@ impl PushPlanner {
                 // the shaped profile is what will be played: one the slide cannot follow
                 // (acceleration or speed over its limits, the fastest first pushes) is planned
                 // and played plain, so the lead and the move agree.
-                if plan.push.push_velocity < self.shaping_min_velocity || shaped_move(filter, &plan, plan.push.jump_in_target, &self.info).is_none() {
-                    return self.plain(job, false, gap, shaped_gap, fine);
+                let shaped = (plan.push.push_velocity >= self.shaping_min_velocity)
+                    .then(|| shaped_move(filter, &plan, plan.push.jump_in_target, &self.info, Vec::new()))
+                    .flatten();
+                match shaped {
+                    Some(ringcenter_hal::Command::SlideStream { velocities: mut buffer }) => {
+                        // The stream from where the jump-in really ends may be a sample or two
+                        // longer than this one.
+                        let room = buffer.capacity() + STREAM_SLACK;
+                        buffer.clear();
+                        buffer.reserve_exact(room);
+                        Ok((plan, buffer))
+                    }
+                    _ => Ok((self.plain(job, false, gap, shaped_gap, fine)?, Vec::new())),
                 }
-                Ok(plan)
             }
         }
     }

@@ -800,6 +800,14 @@ impl Plausibility {
             self.shadow.commanded(cmd, info);
         }
     }
+
+    /// A `SlideStream` of these samples the station accepted at cycle time `t`.
+    pub(super) fn streamed(&mut self, t: f64, samples: &[f64], info: &StationInfo) {
+        if self.shadow.started() {
+            self.shadow.advance_to(t);
+            self.shadow.streamed(samples, info);
+        }
+    }
 }
 
 #[cfg(test)]
