@@ -140,6 +140,7 @@ struct CycleRecord {
     events: Vec<TimedEvent>,
     live: Option<LiveSample>,
     next_push: Option<PushPlan>,
+    form: Option<LearntForm>,
     timing: Option<Timing>,
     result: Option<serde_json::Value>,
     verdict: Option<String>,
@@ -164,6 +165,7 @@ impl CycleRecord {
             initial_direction_deg: self.spec.direction.to_degrees(),
             tolerance_um: self.spec.config.tolerance * 1e6,
             roller_radius_mm: self.spec.config.roller_radius * 1e3,
+            learns_form: self.spec.config.learn_form,
             phase: self.phase.clone(),
             station_time_s: self.t,
             pushes: self.pushes,
@@ -191,7 +193,7 @@ impl CycleRecord {
             })
             .cloned()
             .collect();
-        CycleSnapshot { cycle: self.view(), events, live: self.live.clone(), next_push: self.next_push.clone() }
+        CycleSnapshot { cycle: self.view(), events, live: self.live.clone(), next_push: self.next_push.clone(), form: self.form.clone() }
     }
 }
 
@@ -435,6 +437,7 @@ impl Host {
             events: Vec::new(),
             live: None,
             next_push: None,
+            form: None,
             timing: None,
             result: None,
             verdict: None,
@@ -541,7 +544,7 @@ impl Host {
     }
 
     fn pump(&self, id: u64, ends: &mut HostEnds, pump: &mut Pump, last: bool) {
-        let mut events = Vec::new();
+        let mut raw = Vec::new();
         while let Ok(e) = ends.events.pop() {
             if let Event::Sample(s) = &e.event {
                 if (s.theta - pump.last_sample_theta).abs() < SAMPLE_SPACING {
@@ -549,8 +552,14 @@ impl Host {
                 }
                 pump.last_sample_theta = s.theta;
             }
-            events.push(TimedEvent::from(&e));
+            raw.push(e);
         }
+        // After the events: the form the servo published before them covers their models.
+        let form = ends.form().map(|f| {
+            pump.form_subtracted_after = f.subtracted_after;
+            LearntForm::from(&f)
+        });
+        let events: Vec<TimedEvent> = raw.iter().map(|e| TimedEvent::of(e, pump.form_subtracted_after)).collect();
         let mut samples = Vec::new();
         let mut next_push = None;
         let mut newest = None;
@@ -586,6 +595,14 @@ impl Host {
         }
         if let Some(tm) = timing {
             rec.timing = Some(tm);
+        }
+        if let Some(f) = &form {
+            rec.form = Some(f.clone());
+        }
+        // The form before the events whose models it covers: a client draws those models with
+        // it.
+        if let Some(form) = form {
+            self.send(&mut st, |seq| StreamMessage::Form { seq, t, cycle_id: id, form });
         }
         if !events.is_empty() {
             self.send(&mut st, |seq| StreamMessage::Events { seq, t, cycle_id: id, events });
@@ -658,6 +675,7 @@ impl Host {
             } else if age >= CYCLES_WITH_EVENTS {
                 if let Some(r) = st.cycles.get_mut(&id) {
                     r.events = Vec::new();
+                    r.form = None;
                     r.oracle = Vec::new();
                     r.report = None;
                     r.roundness = None;
@@ -688,10 +706,18 @@ struct Pump {
     /// Station time between two live samples outside a push, s.
     live_spacing: f64,
     last_timing: Instant,
+    /// The cycle's latest [`ringcenter_station::executor_rt::FormFrame::subtracted_after`].
+    form_subtracted_after: Option<f64>,
 }
 
 impl Pump {
     fn new(speed: f64) -> Pump {
-        Pump { last_sample_theta: f64::NEG_INFINITY, last_live_t: f64::NEG_INFINITY, live_spacing: speed / LIVE_PER_SECOND, last_timing: Instant::now() }
+        Pump {
+            last_sample_theta: f64::NEG_INFINITY,
+            last_live_t: f64::NEG_INFINITY,
+            live_spacing: speed / LIVE_PER_SECOND,
+            last_timing: Instant::now(),
+            form_subtracted_after: None,
+        }
     }
 }

@@ -7,7 +7,7 @@
 //! keys may be added without it, so clients ignore keys they do not know.
 
 use ringcenter_station::events::{Event, Fault, PushPlanRecord, Timed};
-use ringcenter_station::executor_rt::{LiveFrame, Timing};
+use ringcenter_station::executor_rt::{FormFrame, LiveFrame, Timing};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -161,6 +161,9 @@ pub struct CycleView {
     /// Radius of the probe's roller tip, mm (0: a point tip): a model's reading on the part
     /// is the circle seen through this tip.
     pub roller_radius_mm: f64,
+    /// The cycle learns the part's form from its full-turn models and later models subtract
+    /// it (`form` on the stream); false: every model is a plain circle.
+    pub learns_form: bool,
     /// The cycle's phase now (done at the end).
     pub phase: String,
     pub station_time_s: f64,
@@ -286,10 +289,17 @@ pub enum StreamEvent {
         direction_deg: f64,
         radius_mm: f64,
         offset_std_um: f64,
+        /// The fit's residual RMS: about the circle plus the learnt form when
+        /// `form_subtracted`, else about the circle alone.
         residual_rms_um: f64,
         points: usize,
         span_deg: f64,
         valid: bool,
+        /// The model was fitted to samples with the part's learnt form (`form`) subtracted:
+        /// its prediction at a table angle is the circle's reading there plus the form at the
+        /// outline angle. False: fitted to the samples as measured (before the form is learnt,
+        /// and in the window that learns it).
+        form_subtracted: bool,
     },
     PushPlanned(PushPlan),
     PushStarted {
@@ -370,8 +380,10 @@ fn word<T: Serialize>(v: &T) -> String {
     }
 }
 
-impl From<&Event> for StreamEvent {
-    fn from(e: &Event) -> StreamEvent {
+impl StreamEvent {
+    /// An event of the cycle at station time `t`; `form_subtracted_after` is the cycle's
+    /// [`FormFrame::subtracted_after`] as the host knows it when it reads the event.
+    fn of(e: &Event, t: f64, form_subtracted_after: Option<f64>) -> StreamEvent {
         use ringcenter_core::planning::adaptation::AdaptationEvent as A;
         match e {
             Event::Phase { phase } => StreamEvent::Phase { phase: word(phase) },
@@ -385,6 +397,7 @@ impl From<&Event> for StreamEvent {
                 points: m.points,
                 span_deg: m.span.to_degrees(),
                 valid: *valid,
+                form_subtracted: form_subtracted_after.is_some_and(|after| t > after),
             },
             Event::PushPlanned(p) => StreamEvent::PushPlanned(p.into()),
             Event::PushStarted { number } => StreamEvent::PushStarted { number: *number },
@@ -447,9 +460,51 @@ pub struct TimedEvent {
     pub event: StreamEvent,
 }
 
-impl From<&Timed> for TimedEvent {
-    fn from(e: &Timed) -> TimedEvent {
-        TimedEvent { t: e.t, event: (&e.event).into() }
+impl TimedEvent {
+    /// The cycle's event `e`, read when the cycle's latest form frame says
+    /// `form_subtracted_after` ([`ringcenter_station::executor_rt::HostEnds::form`]).
+    pub fn of(e: &Timed, form_subtracted_after: Option<f64>) -> TimedEvent {
+        TimedEvent { t: e.t, event: StreamEvent::of(&e.event, e.t, form_subtracted_after) }
+    }
+}
+
+/// The part's form as the cycle has learnt it: the deviation of its outline from the model's
+/// circle against outline angle, which later models subtract from their samples before they
+/// fit the circle (docs/cycle.md). Each window's first valid full-turn model folds one
+/// revolution into it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct LearntForm {
+    /// Full-revolution fits folded in so far.
+    pub revolutions: usize,
+    /// Width of a bin, deg.
+    pub step_deg: f64,
+    /// The form per bin: `angle_deg` is the bin centre's outline angle (the direction of the
+    /// contact point seen from the model's centre, table frame, CCW), `form_um` the outline's
+    /// deviation there from the model's circle, um. Between bin centres the cycle interpolates
+    /// linearly, wrapping at 360 deg. Its mean and first harmonic are zero (they are the
+    /// radius and the offset, not form). Empty until every bin holds a point.
+    pub bins: Vec<FormBin>,
+    /// Models logged after this station time, s, are fitted to samples with the form
+    /// subtracted (`form_subtracted` on them): from the first window that starts with the
+    /// form learnt. Null: every model so far was fitted to the samples as measured.
+    pub subtracted_after_s: Option<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct FormBin {
+    pub angle_deg: f64,
+    pub form_um: f64,
+}
+
+impl From<&FormFrame> for LearntForm {
+    fn from(f: &FormFrame) -> LearntForm {
+        let step = 360.0 / f.profile.len() as f64;
+        let bins = if f.complete {
+            f.profile.iter().enumerate().map(|(k, v)| FormBin { angle_deg: (k as f64 + 0.5) * step, form_um: v * 1e6 }).collect()
+        } else {
+            Vec::new()
+        };
+        LearntForm { revolutions: f.revolutions, step_deg: step, bins, subtracted_after_s: f.subtracted_after }
     }
 }
 
@@ -498,6 +553,8 @@ pub struct CycleSnapshot {
     pub live: Option<LiveSample>,
     /// The push planned and waiting for its start angle.
     pub next_push: Option<PushPlan>,
+    /// The part's form learnt so far (null: nothing learnt yet).
+    pub form: Option<LearntForm>,
 }
 
 /// Messages on `GET /api/stream` (server to client). `seq` numbers every message the service
@@ -516,6 +573,9 @@ pub enum StreamMessage {
     Events { seq: u64, t: f64, cycle_id: u64, events: Vec<TimedEvent> },
     /// Live samples since the last message (10 Hz), and the plan of the next push.
     Live { seq: u64, t: f64, cycle_id: u64, samples: Vec<LiveSample>, next_push: Option<PushPlan> },
+    /// The part's learnt form, when it changes: a revolution folded into the map, or the
+    /// models begin to subtract it.
+    Form { seq: u64, t: f64, cycle_id: u64, form: LearntForm },
     /// The executor's timing (1 Hz).
     Timing { seq: u64, t: f64, cycle_id: u64, timing: Timing },
     /// A cycle ended: its result, the document `run --json` prints.

@@ -309,3 +309,133 @@ fn the_results_stores_drift_alerts_go_out_on_the_stream() {
     assert_eq!(alert["alert"]["metric"], "friction");
     assert!(alert["seq"].as_u64() > ended["seq"].as_u64(), "{alert} after {ended}");
 }
+
+/// Amplitude of harmonic `k` in evenly spaced bins (the least-squares fit of A cos(k psi +
+/// phi), as the form map's own projection).
+fn harmonic(bins: &[(f64, f64)], k: f64) -> f64 {
+    let n = bins.len() as f64;
+    let (mut a, mut b) = (0.0, 0.0);
+    for &(deg, v) in bins {
+        let (s, c) = (k * deg.to_radians()).sin_cos();
+        a += v * c;
+        b += v * s;
+    }
+    2.0 * a.hypot(b) / n
+}
+
+/// The part's form reaches the host once the first full-turn model has taught it: a `form`
+/// message with the map's 36 bins, the same in the snapshot a client connecting later gets,
+/// the last one the cycle's own map at its end, and every model after the first window that
+/// subtracts it flagged so.
+#[test]
+fn the_stream_and_the_snapshot_carry_the_learnt_form_after_the_first_full_turn() {
+    // The cycle's own map at its end, from the finished cycle's record.
+    let kept = std::sync::Arc::new(std::sync::Mutex::new(None));
+    let keep = kept.clone();
+    let hook: ringcenter_service::FinishedHook = std::sync::Arc::new(move |f: &ringcenter_service::FinishedCycle| {
+        *keep.lock().unwrap() = Some(f.outcome.form.clone());
+        Vec::new()
+    });
+    let s = Served::start_full("127.0.0.1:0", None, 20.0, TestHooks::default(), Some(hook));
+    let mut ws = s.ws("");
+    assert_eq!(ws.next()["type"], "snapshot");
+    let id = s.post("/api/cycles", r#"{"part": "thesis-part-1", "seed": 1}"#).1["id"].as_u64().unwrap();
+    let mut events: Vec<Value> = Vec::new();
+    let mut forms: Vec<Value> = Vec::new();
+    // Up to the first form message, then a second client: its snapshot holds the newest form.
+    let first = ws.until(LIMIT, |m| {
+        if m["type"] == "events" {
+            events.extend(m["events"].as_array().unwrap().iter().cloned());
+        }
+        m["type"] == "form"
+    });
+    assert_eq!(first["cycle_id"].as_u64(), Some(id));
+    forms.push(first.clone());
+    let snap = s.ws("").next();
+    assert_eq!(snap["type"], "snapshot");
+    let snap_seq = snap["seq"].as_u64().unwrap();
+    let end = ws.until(LIMIT, |m| {
+        if m["type"] == "events" {
+            events.extend(m["events"].as_array().unwrap().iter().cloned());
+        }
+        if m["type"] == "form" {
+            forms.push(m.clone());
+        }
+        m["type"] == "cycle_ended"
+    });
+    assert_eq!(end["verdict"], "ok", "{end}");
+    let newest_then = forms.iter().rfind(|f| f["seq"].as_u64().unwrap() <= snap_seq).unwrap();
+    assert_eq!(snap["cycle"]["form"], newest_then["form"], "the snapshot's form is the newest the stream had sent");
+
+    // Learnt from the first valid model over a full turn: the form comes with or after it.
+    let models: Vec<&Value> = events.iter().filter(|e| e["event"] == "model").collect();
+    let teacher = models.iter().find(|m| m["valid"] == true && m["span_deg"].as_f64().unwrap() >= 360.0 - 1e-6).expect("a full-turn model");
+    assert!(first["t"].as_f64().unwrap() >= teacher["t"].as_f64().unwrap(), "the form at {} before the model that taught it at {}", first["t"], teacher["t"]);
+    let bins_of = |form: &Value| -> Vec<(f64, f64)> {
+        form["bins"].as_array().unwrap().iter().map(|b| (b["angle_deg"].as_f64().unwrap(), b["form_um"].as_f64().unwrap())).collect()
+    };
+    let form = &first["form"];
+    assert_eq!(form["revolutions"], 1);
+    assert_eq!(form["step_deg"].as_f64(), Some(10.0));
+    let bins = bins_of(form);
+    assert_eq!(bins.len(), 36);
+    for (k, (deg, _)) in bins.iter().enumerate() {
+        assert!((deg - (k as f64 + 0.5) * 10.0).abs() < 1e-9, "bin {k} at {deg} deg");
+    }
+    // It is the part's form: thesis-part-1 has 2 and 3 UPR (presets/parts/thesis-part-1.toml)
+    // and nothing else below its roughness (50 UPR and up); those two are the map's strongest
+    // orders. Its offset and radius are projected out.
+    let mut orders: Vec<(f64, usize)> = (2..18).map(|k| (harmonic(&bins, k as f64), k)).collect();
+    orders.sort_by(|a, b| b.0.total_cmp(&a.0));
+    eprintln!("learnt form, strongest orders (um, UPR): {:?}", &orders[..4]);
+    let mut top: Vec<usize> = orders[..2].iter().map(|o| o.1).collect();
+    top.sort();
+    assert_eq!(top, vec![2, 3], "{orders:?}");
+    let mean = bins.iter().map(|b| b.1).sum::<f64>() / 36.0;
+    assert!(harmonic(&bins, 1.0) < 1e-9 && mean.abs() < 1e-9, "the map's offset and radius are projected out");
+    // The last message is the cycle's own map at its end, bin for bin.
+    let map = kept.lock().unwrap().clone().expect("the finished cycle's record");
+    let last = forms.last().unwrap();
+    assert_eq!(last["form"]["revolutions"].as_u64(), Some(map.revolutions() as u64));
+    let sent = bins_of(&last["form"]);
+    assert_eq!(sent.len(), map.profile().len());
+    // (To the last digit or so: JSON text read back.)
+    for ((deg, um), held) in sent.iter().zip(map.profile()) {
+        assert!((um - held * 1e6).abs() < 1e-12, "bin at {deg} deg: {um} um sent, the map holds {} um", held * 1e6);
+    }
+
+    // The models say what their fit is about: as measured up to the first window that
+    // starts with the form learnt (at a push's end), with the form subtracted after it.
+    let after = last["form"]["subtracted_after_s"].as_f64().expect("the windows after the first push subtract the form");
+    let pushes: Vec<f64> = events.iter().filter(|e| e["event"] == "push_done").map(|e| e["t"].as_f64().unwrap()).collect();
+    assert!(pushes.contains(&after), "the first corrected window starts at a push's end ({after} s; pushes ended at {pushes:?})");
+    assert!(after >= teacher["t"].as_f64().unwrap());
+    for m in &models {
+        let t = m["t"].as_f64().unwrap();
+        assert_eq!(m["form_subtracted"], Value::Bool(t > after), "model at {t} s, form subtracted after {after} s");
+    }
+    assert!(models.iter().any(|m| m["form_subtracted"] == true));
+}
+
+/// The servo thread's hand-over of the form is a copy: making the frame allocates nothing
+/// (this binary counts allocations, tests/common), and the latest-value buffer it is written
+/// to moves it in.
+#[test]
+fn the_form_frame_is_made_without_allocating() {
+    use ringcenter_station::executor_rt::FormFrame;
+    use ringcenter_station::form::{FormMap, BINS};
+    use ringcenter_station::rt::alloc_count;
+    let mut map = FormMap::new(BINS);
+    let empty = alloc_count::counting(|| FormFrame::of(&map, None));
+    assert_eq!(empty.1, 0);
+    assert!(!empty.0.complete && empty.0.revolutions == 0);
+    map.add_revolution((0..720).map(|k| {
+        let t = std::f64::consts::TAU * k as f64 / 720.0;
+        (t, 1e-6 * (3.0 * t).cos())
+    }));
+    let (frame, allocations) = alloc_count::counting(|| FormFrame::of(&map, Some(1.5)));
+    assert!(alloc_count::installed());
+    assert_eq!(allocations, 0, "making the frame allocated");
+    assert!(frame.complete && frame.revolutions == 1 && frame.subtracted_after == Some(1.5));
+    assert_eq!(&frame.profile[..], map.profile());
+}

@@ -99,6 +99,43 @@ pub struct LiveFrame {
     pub next_push: Option<PushPlanRecord>,
 }
 
+/// The part's learnt form as the servo hands it to the host (a latest value, written when it
+/// changes): a fixed-size copy of the cycle's [`crate::form::FormMap`], so the servo thread
+/// allocates nothing for it; the host builds the protocol's message from it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FormFrame {
+    /// Full-revolution fits folded into the map (0: nothing learnt yet).
+    pub revolutions: usize,
+    /// Every bin is filled: `profile` holds the form, else it is all zero.
+    pub complete: bool,
+    /// The form at the bins' centres, m (bin `k` at outline angle (k + 0.5) / BINS of a
+    /// turn), as [`crate::form::FormMap::profile`].
+    pub profile: [f64; crate::form::BINS],
+    /// [`Cycle::form_subtracted_after`]: models logged after this cycle time are fitted to
+    /// samples with the form subtracted.
+    pub subtracted_after: Option<f64>,
+}
+
+impl FormFrame {
+    const NONE: FormFrame = FormFrame { revolutions: 0, complete: false, profile: [0.0; crate::form::BINS], subtracted_after: None };
+
+    /// Does it still say what the cycle's map and windows say?
+    fn current(&self, cycle: &Cycle) -> bool {
+        self.revolutions == cycle.form().revolutions() && self.subtracted_after == cycle.form_subtracted_after()
+    }
+
+    /// The frame of `form`: a copy, no allocation.
+    pub fn of(form: &crate::form::FormMap, subtracted_after: Option<f64>) -> FormFrame {
+        let mut f = FormFrame { revolutions: form.revolutions(), subtracted_after, ..FormFrame::NONE };
+        // The cycle's map has BINS bins (form::BINS); a map of another size is not copied.
+        if form.profile().len() == f.profile.len() {
+            f.profile.copy_from_slice(form.profile());
+            f.complete = true;
+        }
+        f
+    }
+}
+
 /// Events a tick logs on average at most (a sample, and now and then a model or a phase).
 const EVENTS_PER_TICK: usize = 2;
 /// The reservation's cap (about 200 MB of events): a longer cycle grows its log as it goes.
@@ -206,6 +243,7 @@ pub struct HostEnds {
     pub live: rtrb::Consumer<LiveFrame>,
     servo_timing: triple_buffer::Output<ServoTiming>,
     model_timing: triple_buffer::Output<ModelTiming>,
+    form: triple_buffer::Output<FormFrame>,
     clock: Arc<Clock>,
     allocations_counted: bool,
     rate_hz: f64,
@@ -219,6 +257,7 @@ pub struct TargetEnds {
     live: rtrb::Producer<LiveFrame>,
     servo_timing: triple_buffer::Input<ServoTiming>,
     model_timing: triple_buffer::Input<ModelTiming>,
+    form: triple_buffer::Input<FormFrame>,
     clock: Arc<Clock>,
 }
 
@@ -229,18 +268,20 @@ pub fn link(rate_hz: f64, speed: f64) -> (Commander, HostEnds, TargetEnds) {
     let (live_tx, live) = rtrb::RingBuffer::new(LIVE_CAPACITY);
     let (servo_in, servo_out) = triple_buffer::triple_buffer(&ServoTiming::default());
     let (model_in, model_out) = triple_buffer::triple_buffer(&ModelTiming::default());
+    let (form_in, form_out) = triple_buffer::triple_buffer(&FormFrame::NONE);
     let clock = Arc::new(Clock::default());
     let host = HostEnds {
         events,
         live,
         servo_timing: servo_out,
         model_timing: model_out,
+        form: form_out,
         clock: clock.clone(),
         allocations_counted: alloc_count::installed(),
         rate_hz,
         speed,
     };
-    let target = TargetEnds { commands: commands_rx, events: events_tx, live: live_tx, servo_timing: servo_in, model_timing: model_in, clock };
+    let target = TargetEnds { commands: commands_rx, events: events_tx, live: live_tx, servo_timing: servo_in, model_timing: model_in, form: form_in, clock };
     (commands, host, target)
 }
 
@@ -248,6 +289,13 @@ impl HostEnds {
     /// The cycle time the servo has reached, s.
     pub fn station_time(&self) -> f64 {
         self.clock.get()
+    }
+
+    /// The part's learnt form, when the servo has published a new one since the last call.
+    /// Read it after the events: the servo publishes it before the events of the same tick,
+    /// so it already covers every model among the events read.
+    pub fn form(&mut self) -> Option<FormFrame> {
+        self.form.update().then(|| *self.form.output_buffer())
     }
 
     /// The executor's timing so far.
@@ -314,7 +362,7 @@ pub fn run_rt<S: Station + Send>(
     cycle.reserve_events(ticks.saturating_mul(EVENTS_PER_TICK).min(MAX_RESERVED_EVENTS));
     station.configure()?;
     station.activate()?;
-    let TargetEnds { commands, events, live, servo_timing, model_timing, clock } = target;
+    let TargetEnds { commands, events, live, servo_timing, model_timing, form, clock } = target;
     let done = AtomicBool::new(false);
     let period_ns = (cycle.config().servo_period() / opts.speed * 1e9).round() as u64;
     let (run, modeller) = std::thread::scope(|s| {
@@ -322,7 +370,7 @@ pub fn run_rt<S: Station + Send>(
         let model_thread = model.thread().clone();
         let (clock, done, servo_cycle) = (&clock, &done, &mut *cycle);
         let servo = s.spawn(move || {
-            let ends = ServoEnds { commands, events, live, timing: servo_timing, clock };
+            let ends = ServoEnds { commands, events, live, timing: servo_timing, form, clock };
             let run = servo_loop(station, servo_cycle, opts, period_ns, plant, observer, ends, &model_thread);
             done.store(true, Ordering::Release);
             model_thread.unpark();
@@ -362,7 +410,26 @@ struct ServoEnds<'a> {
     events: rtrb::Producer<Timed>,
     live: rtrb::Producer<LiveFrame>,
     timing: triple_buffer::Input<ServoTiming>,
+    form: triple_buffer::Input<FormFrame>,
     clock: &'a Clock,
+}
+
+impl ServoEnds<'_> {
+    /// The communication task's hand-over: the form first, if it changed, then the events
+    /// (the host reads them in the other order, [`HostEnds::form`]).
+    fn communicate(&mut self, cycle: &mut Cycle, form: &mut FormFrame, timing: &mut ServoTiming) {
+        if !form.current(cycle) {
+            *form = FormFrame::of(cycle.form(), cycle.form_subtracted_after());
+            self.form.write(*form);
+        }
+        let events = &mut self.events;
+        let mut sink = |e: &Timed| {
+            if events.push(e.clone()).is_err() {
+                timing.events_dropped += 1;
+            }
+        };
+        cycle.comm(&mut sink);
+    }
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -389,6 +456,7 @@ fn servo_loop<S: Station>(
     let mut stale_since: Option<f64> = None;
     let miss_limit_ns = deadline_limit_ns(dt, period_ns);
     let mut clock = Periodic::new(period_ns);
+    let mut form = FormFrame::NONE;
     let mut k: u64 = 0;
     while !cycle.finished() {
         let wake = clock.wait();
@@ -457,14 +525,7 @@ fn servo_loop<S: Station>(
         let servo_done = now_ns();
         timing.servo.record(servo_done - plant_done);
         if t >= next_comm {
-            let ((), allocs) = alloc_count::counting(|| {
-                let mut sink = |e: &Timed| {
-                    if ends.events.push(e.clone()).is_err() {
-                        timing.events_dropped += 1;
-                    }
-                };
-                cycle.comm(&mut sink);
-            });
+            let ((), allocs) = alloc_count::counting(|| ends.communicate(cycle, &mut form, &mut timing));
             timing.allocations += allocs;
             next_comm += comm_period;
             timing.model_points_dropped = cycle.model_points_dropped();
@@ -518,12 +579,8 @@ fn servo_loop<S: Station>(
     if seen < events.len() {
         observer(station, &events[seen..]);
     }
-    let mut sink = |e: &Timed| {
-        if ends.events.push(e.clone()).is_err() {
-            timing.events_dropped += 1;
-        }
-    };
-    cycle.comm(&mut sink);
+    // The last tick's hand-over.
+    ends.communicate(cycle, &mut form, &mut timing);
     timing.model_points_dropped = cycle.model_points_dropped();
     ends.timing.write(timing);
     let result = cycle.result().cloned().expect("a finished cycle has a result");

@@ -19,6 +19,11 @@
 
 use std::f64::consts::TAU;
 
+/// Bins of the cycle's map: 10 deg each, fine enough for the form orders that leak into a
+/// short arc's centre (docs/cycle.md), and a fixed size so the real-time executor can hand a
+/// copy of the profile to the host without allocating ([`crate::executor_rt::FormFrame`]).
+pub const BINS: usize = 36;
+
 /// Mean form residual per angular bin, m.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FormMap {
@@ -39,6 +44,17 @@ impl FormMap {
     /// Full-revolution fits folded in so far.
     pub fn revolutions(&self) -> usize {
         self.revolutions
+    }
+
+    /// Number of bins; bin `k` is centred on outline angle (k + 0.5) / bins of a turn.
+    pub fn bins(&self) -> usize {
+        self.sum.len()
+    }
+
+    /// The form at the bins' centres, m, as [`FormMap::at`] interpolates it (mean and first
+    /// harmonic projected out); empty until the map is complete.
+    pub fn profile(&self) -> &[f64] {
+        &self.profile
     }
 
     /// Is every bin filled?

@@ -115,6 +115,9 @@ pub struct Cycle {
     form: FormMap,
     /// The present window's samples reach the estimator with the form subtracted.
     window_corrected: bool,
+    /// Start of the first window whose samples had the form subtracted: every model logged
+    /// after this cycle time is fitted to them (the map, once complete, stays so).
+    form_subtracted_after: Option<f64>,
     /// The present window has already taught the form map.
     window_taught: bool,
     last_model_theta: f64,
@@ -222,7 +225,8 @@ impl Cycle {
             queue: Vec::with_capacity(1024),
             window: Vec::with_capacity(cfg.estimator.capacity),
             collecting: false,
-            form: FormMap::new(36),
+            form: FormMap::new(crate::form::BINS),
+            form_subtracted_after: None,
             window_corrected: false,
             window_taught: false,
             last_model_theta: f64::NEG_INFINITY,
@@ -275,6 +279,11 @@ impl Cycle {
     /// The part's form learnt so far (what later models subtract from their samples).
     pub fn form(&self) -> &FormMap {
         &self.form
+    }
+    /// Cycle time after which every model is fitted to samples with the form subtracted (its
+    /// residual RMS is about the circle plus the form); `None` while they are as measured.
+    pub fn form_subtracted_after(&self) -> Option<f64> {
+        self.form_subtracted_after
     }
     pub fn result(&self) -> Option<&CycleResult> {
         self.result.as_ref()
@@ -608,7 +617,7 @@ impl Cycle {
                     self.link.generation += 1;
                     self.queue.clear();
                     self.window.clear();
-                    self.start_window();
+                    self.start_window(t);
                     self.latest = None;
                     self.fresh = false;
                     self.last_model_theta = theta;
@@ -672,14 +681,20 @@ impl Cycle {
 
     fn start_following(&mut self, t: f64) {
         self.follower.reset();
-        self.start_window();
+        self.start_window(t);
         self.collecting = true;
         self.enter(t, Phase::Follow);
     }
 
-    /// A new model window: it subtracts the form if the map is complete.
-    fn start_window(&mut self) {
+    /// A new model window, at cycle time `t`: it subtracts the form if the map is complete.
+    /// (The servo takes the modeller's answers at the start of its tick, before this: a model
+    /// logged at `t` itself belongs to the window before, and "after `t`" holds the new
+    /// window's, whose first points come a tick later.)
+    fn start_window(&mut self, t: f64) {
         self.window_corrected = self.cfg.learn_form && self.form.complete();
+        if self.window_corrected && self.form_subtracted_after.is_none() {
+            self.form_subtracted_after = Some(t);
+        }
         self.window_taught = false;
         self.half_turn = None;
     }
