@@ -10,6 +10,7 @@ const MODEL_COLOUR = "#1f77b4";
 const TOLERANCE_COLOUR = "#c00000";
 const GRID = "#e3e3e3";
 const MUTED = "#777";
+const FORM_COLOUR = "#f08080";
 const POLAR_FLOOR_M = 0.1e-6;
 
 const token = new URLSearchParams(location.search).get("access_token");
@@ -25,8 +26,9 @@ const S = {
   cycleId: null,
   phase: null,
   t: 0,
-  samples: [], // {theta_deg, r_mm} of the last two turns
+  samples: [], // {t, theta_deg, r_mm} of the last two turns
   model: null, // newest model event
+  form: null, // the part's learnt form (the protocol's LearntForm), null until learnt
   validModel: null,
   pushes: new Map(), // number -> {plan, t, done, judged}
   pushesMade: 0,
@@ -50,7 +52,7 @@ function touch(...what) {
 
 function resetCycle(id) {
   Object.assign(S, {
-    cycleId: id, cycle: null, phase: null, t: 0, samples: [], model: null, validModel: null, pushes: new Map(), pushesMade: 0,
+    cycleId: id, cycle: null, phase: null, t: 0, samples: [], model: null, form: null, validModel: null, pushes: new Map(), pushesMade: 0,
     lastPushDoneT: -Infinity, afterLastPush: null, nextPush: null, force: [], forcePush: null, final: null, verdict: null,
     decidedBy: null, faults: [], result: null, roundness: null,
   });
@@ -152,6 +154,7 @@ function handle(msg) {
         S.cycle = msg.cycle.cycle;
         S.t = msg.cycle.cycle.station_time_s;
         S.phase = msg.cycle.cycle.phase;
+        S.form = msg.cycle.form || null;
         applyEvents(msg.cycle.events);
         if (msg.cycle.live) applyLive([msg.cycle.live]);
         S.nextPush = msg.cycle.next_push;
@@ -179,6 +182,14 @@ function handle(msg) {
       S.t = Math.max(S.t, msg.t);
       applyEvents(msg.events);
       touch("status");
+      break;
+    case "form":
+      if (msg.cycle_id !== S.cycleId) {
+        resetCycle(msg.cycle_id);
+        loadCycle(msg.cycle_id);
+      }
+      S.form = msg.form;
+      touch("revolution");
       break;
     case "live":
       if (msg.cycle_id !== S.cycleId) return;
@@ -218,7 +229,7 @@ function applyEvents(events) {
         S.phase = e.phase;
         break;
       case "sample":
-        S.samples.push({ theta_deg: e.theta_deg, r_mm: e.r_mm });
+        S.samples.push({ t: e.t, theta_deg: e.theta_deg, r_mm: e.r_mm });
         touch("revolution");
         break;
       case "model":
@@ -524,6 +535,48 @@ function modelReading(m, rollerMm, thetaDeg) {
   return e * Math.cos(psi) + Math.sqrt(Math.max(0, R * R - s * s)) - rollerMm;
 }
 
+/// The learnt form at outline angle `deg`, µm: linear between the bins' centres, wrapping at
+/// 360° (ringcenter_station::form::FormMap::at).
+function formAt(form, deg) {
+  const n = form.bins.length;
+  const x = (((deg / form.step_deg - 0.5) % n) + n) % n;
+  const i = Math.min(n - 1, Math.floor(x));
+  const f = x - i;
+  const a = form.bins[i].form_um;
+  const b = form.bins[(i + 1) % n].form_um;
+  return a + (b - a) * f;
+}
+
+/// Where on the outline a reading at table angle theta lies: the direction of the point at
+/// radius r on the probe line seen from the model's centre (Cycle::outline_angle), deg.
+function outlineAngle(m, thetaDeg, rMm) {
+  const t = (thetaDeg * Math.PI) / 180;
+  const d = (m.direction_deg * Math.PI) / 180;
+  const e = m.offset_um * 1e-3;
+  return (Math.atan2(rMm * Math.sin(t) - e * Math.sin(d), rMm * Math.cos(t) - e * Math.cos(d)) * 180) / Math.PI;
+}
+
+/// The model's prediction at table angle theta, mm: the circle's reading, plus the learnt
+/// form at the outline angle when `form` is given (the prediction of a model fitted to
+/// samples with the form subtracted).
+function modelAt(m, rollerMm, thetaDeg, form) {
+  const circle = modelReading(m, rollerMm, thetaDeg);
+  return form ? circle + formAt(form, outlineAngle(m, thetaDeg, circle)) * 1e-3 : circle;
+}
+
+/// The station times that bound a model's window: after the last push done before it, up to
+/// the next push done (a model logged in a push's own tick is the window before's).
+function windowOf(m) {
+  let from = -Infinity;
+  let to = Infinity;
+  for (const p of S.pushes.values()) {
+    if (!p.done) continue;
+    if (p.done.t < m.t) from = Math.max(from, p.done.t);
+    else to = Math.min(to, p.done.t);
+  }
+  return [from, to];
+}
+
 function drawRevolution() {
   const { g, w, h } = canvasOf("revolution-plot");
   const el = $("revolution-plot");
@@ -535,6 +588,9 @@ function drawRevolution() {
   el.dataset.samples = String(cur.length);
   const m = S.model;
   const roller = S.cycle ? S.cycle.roller_radius_mm : 0;
+  // Once learnt, the form is part of the model drawn: the cycle subtracts it from every
+  // later window's samples, so a model's prediction is its circle plus the form.
+  const form = S.form && S.form.bins.length ? S.form : null;
   const R = m ? m.radius_mm : cur.length ? cur.reduce((a, s) => a + s.r_mm, 0) / cur.length : 0;
   const deg = (s) => s.theta_deg - 360 * Math.floor(s.theta_deg / 360);
   const withBreaks = (list, f) => {
@@ -551,8 +607,36 @@ function drawRevolution() {
   const measured = withBreaks(cur, (s) => (s.r_mm - R) * 1e3);
   const before = withBreaks(prev, (s) => (s.r_mm - R) * 1e3);
   const modelPts = [];
-  if (m) for (let d = 0; d <= 360; d += 2) modelPts.push([d, (modelReading(m, roller, d) - R) * 1e3]);
-  const resid = m ? withBreaks(cur, (s) => (s.r_mm - modelReading(m, roller, s.theta_deg)) * 1e3) : [];
+  // The form part of the model (model less its circle), µm: on the residual's scale, where
+  // it can be seen at any offset (the top plot spans the offset's swing).
+  const formPts = [];
+  let formLo = Infinity;
+  let formHi = -Infinity;
+  if (m) {
+    for (let d = 0; d <= 360; d += 2) {
+      const at = modelAt(m, roller, d, form);
+      modelPts.push([d, (at - R) * 1e3]);
+      const f = (at - modelReading(m, roller, d)) * 1e3;
+      if (form) formPts.push([d, f]);
+      formLo = Math.min(formLo, f);
+      formHi = Math.max(formHi, f);
+    }
+  }
+  // The residual of the samples the model explains: this turn's, in its own window (before
+  // a push the part sat elsewhere).
+  const [from, to] = m ? windowOf(m) : [0, 0];
+  const fitted = m ? cur.filter((s) => s.t > from && s.t < to) : [];
+  const resid = withBreaks(fitted, (s) => (s.r_mm - modelAt(m, roller, s.theta_deg, form)) * 1e3);
+  const drawnRms = fitted.length ? Math.sqrt(resid.reduce((a, [, v]) => (Number.isFinite(v) ? a + v * v : a), 0) / fitted.length) : null;
+  const drawn = form ? "circle+form" : "circle";
+  // What the fit's own residual RMS is about: the circle plus the form when its samples had
+  // the form subtracted, else the circle.
+  const fitAbout = m ? (m.form_subtracted ? "circle+form" : "circle") : "";
+  el.dataset.model = m ? drawn : "";
+  el.dataset.formBins = String(form ? form.bins.length : 0);
+  el.dataset.formPpUm = m && form ? (formHi - formLo).toFixed(3) : "0";
+  el.dataset.residualAbout = fitAbout;
+  el.dataset.residualRmsUm = drawnRms == null ? "" : drawnRms.toFixed(3);
   const top = { x0: 72, y0: 10, x1: w - 18, y1: h * 0.6 - 40 };
   const bot = { x0: 72, y0: h * 0.6 + 4, x1: w - 18, y1: h - 44 };
   const xt = { step: 60, values: [0, 60, 120, 180, 240, 300, 360] };
@@ -561,21 +645,45 @@ function drawRevolution() {
   line(g, before, a.X, a.Y, "#c4c4c4", 1.2);
   line(g, measured, a.X, a.Y, MODEL_COLOUR, 1.6);
   if (m) line(g, modelPts, a.X, a.Y, "#d62728", 1.6);
-  legend(g, top.x0 + 8, top.y0 + 12, [["measured, this turn", MODEL_COLOUR], ["previous turn", "#c4c4c4"], ["model (circle through the roller tip)", "#d62728"]]);
-  const yBot = range(resid.map((p) => p[1]), 0.1);
+  const modelWords = form ? "model: circle + learnt form" : "model: circle (no form learnt yet)";
+  legend(g, top.x0 + 8, top.y0 + 12, [["measured, this turn", MODEL_COLOUR], ["previous turn", "#c4c4c4"], [modelWords, "#d62728"]]);
+  const yBot = range(resid.concat(formPts).map((p) => p[1]), 0.1);
   const b = axes(g, bot, [0, 360], yBot, "angle of the turn, table frame (°)", "measured − model (µm)", xt);
+  if (form) line(g, formPts, b.X, b.Y, FORM_COLOUR, 1.8, [2, 3]);
   line(g, resid, b.X, b.Y, "#555", 1.2);
-  if (m && m.residual_rms_um > 0 && m.residual_rms_um < Math.max(Math.abs(yBot[0]), Math.abs(yBot[1]))) {
-    line(g, [[0, m.residual_rms_um], [360, m.residual_rms_um]], b.X, b.Y, "#2ca02c", 1, [6, 4]);
-    line(g, [[0, -m.residual_rms_um], [360, -m.residual_rms_um]], b.X, b.Y, "#2ca02c", 1, [6, 4]);
-    legend(g, bot.x0 + 8, bot.y0 + 12, [["residual", "#555"], ["± the fit's residual RMS", "#2ca02c", [6, 4]]]);
+  // The dashed band is the fit's RMS when it is about the model drawn, else the RMS of the
+  // residual drawn (the window that learnt the form: its fit is about the circle).
+  const band = m && fitAbout === drawn ? m.residual_rms_um : drawnRms;
+  const bandWords = m && fitAbout === drawn ? "± the fit's residual RMS" : "± RMS of the residual drawn";
+  const botLegend = [["residual about the " + (form ? "circle + form" : "circle"), "#555"]];
+  if (band > 0 && band < Math.max(Math.abs(yBot[0]), Math.abs(yBot[1]))) {
+    line(g, [[0, band], [360, band]], b.X, b.Y, "#2ca02c", 1, [6, 4]);
+    line(g, [[0, -band], [360, -band]], b.X, b.Y, "#2ca02c", 1, [6, 4]);
+    botLegend.push([bandWords, "#2ca02c", [6, 4]]);
   }
-  const about = m
-    ? "Newest model (" + (m.valid ? "valid" : "not valid") + "): offset " + fmt(m.offset_um, 2) + " µm at " + fmt(m.direction_deg, 1) +
-      "°, radius " + fmt(m.radius_mm, 4) + " mm, " + m.points + " points over " + fmt(m.span_deg, 0) +
-      "°. The fit states a residual RMS of " + fmt(m.residual_rms_um, 2) +
-      " µm about its own model (circle + the form learnt on the first revolution, after the first push); the curve drawn is the circle, so the residual here still holds the part's form."
-    : "No model yet: the first one comes after the part has turned through its window.";
+  if (form) botLegend.push(["the model's learnt form (model − circle)", FORM_COLOUR, [2, 3]]);
+  legend(g, bot.x0 + 8, bot.y0 + 12, botLegend);
+  let about;
+  if (!m) {
+    about = "No model yet: the first one comes after the part has turned through its window.";
+  } else {
+    const fitWords = m.form_subtracted
+      ? "about the model with the learnt form (its samples had the form subtracted)"
+      : form
+        ? "about the circle: this window's fit came before the form was learnt from it (the next window's models subtract it)"
+        : S.cycle && !S.cycle.learns_form
+          ? "about the circle (this cycle learns no form)"
+          : "about the circle, before the form is learnt (from the first full-turn model)";
+    const formWords = form
+      ? " The model drawn is the circle seen through the roller tip plus the part's form, learnt from " + form.revolutions +
+        (form.revolutions === 1 ? " revolution" : " revolutions") + " in " + form.bins.length + " bins of " + fmt(form.step_deg, 0) +
+        "° (" + fmt(formHi - formLo, 2) + " µm peak to peak)."
+      : " The model drawn is the circle seen through the roller tip.";
+    about = "Newest model (" + (m.valid ? "valid" : "not valid") + "): offset " + fmt(m.offset_um, 2) + " µm at " + fmt(m.direction_deg, 1) +
+      "°, radius " + fmt(m.radius_mm, 4) + " mm, " + m.points + " points over " + fmt(m.span_deg, 0) + "°. The fit's residual RMS is " +
+      fmt(m.residual_rms_um, 2) + " µm, " + fitWords + "." + formWords +
+      (drawnRms == null ? "" : " Residual drawn: RMS " + fmt(drawnRms, 2) + " µm over this turn's " + fitted.length + " samples of the model's window, about the " + (form ? "circle + form." : "circle."));
+  }
   setText("model-about", about);
 }
 

@@ -109,6 +109,24 @@ try {
   await page.waitForFunction(() => Number(document.querySelector('[data-testid="polar-history"]').dataset.points) >= 2, null, { timeout: STEP });
   await page.waitForFunction(() => Number(document.querySelector('[data-testid="revolution-plot"]').dataset.samples) >= 20, null, { timeout: STEP });
   await shot("02-running");
+  // The first push waits for a full-turn model, which teaches the part's form: from then on
+  // (so in the screenshot just taken) the model drawn is the circle plus the learnt form, 36
+  // bins of 10 deg. Part 1's form is 0.6 um of 2 UPR and 0.8 um of 3 UPR; the map learns each
+  // to within about 0.2 um (and takes in other orders besides), so its RMS is 0.56 um or more,
+  // and a zero-mean curve's peak to peak is at least its RMS.
+  const formDrawn = () => {
+    const d = document.querySelector('[data-testid="revolution-plot"]').dataset;
+    return d.model === "circle+form" && d.formBins === "36" && Number(d.formPpUm) > 0.5;
+  };
+  await page.waitForFunction(formDrawn, null, { timeout: STEP }).catch(async (e) => {
+    await shot("failed-form");
+    const d = await tid("revolution-plot").evaluate((el) => JSON.stringify(el.dataset));
+    throw new Error("the revolution plot does not draw the model with the learnt form: " + d + " (" + e.message.split("\n")[0] + ")");
+  });
+  // After the first push the models are fitted with the form subtracted: the fit's residual
+  // RMS is about the model drawn, and the page says so.
+  await page.waitForFunction(() => document.querySelector('[data-testid="revolution-plot"]').dataset.residualAbout === "circle+form", null, { timeout: STEP });
+  await waitText("model-about", "t.includes('about the model with the learnt form')", "the residual RMS stated about the model with the form");
   await waitText("verdict", "t === 'ok'", "the verdict ok");
   const offset = Number(await text("final-offset-um"));
   const uncertainty = Number(await text("final-uncertainty-um"));
@@ -126,6 +144,12 @@ try {
   await tid("roundness").scrollIntoViewIfNeeded();
   await shot("04-roundness");
   await page.evaluate(() => window.scrollTo(0, 0));
+  // A page opened after the cycle draws it from the snapshot, the learnt form included.
+  await page.reload();
+  await waitText("connection", "t === 'connected'", "the stream after a reload");
+  await page.waitForFunction(formDrawn, null, { timeout: STEP });
+  await waitText("model-about", "t.includes('about the model with the learnt form')", "the snapshot's model and form");
+  log("revolution plot:", await tid("revolution-plot").evaluate((el) => JSON.stringify(el.dataset)));
 
   // Kill the service; the page says so at once, and finds its successor on the same port.
   const port = new URL(server.url).port;
