@@ -84,4 +84,28 @@ fn main() {
     }
     println!("last oracle: spindle {:.3} rad/s, table angle {:.3}", out.last.spindle_speed, out.last.table_angle);
     println!("{:?} true final {:.2} um cycle {:.2} s wall {:.3}s", out.result.fault, out.final_offset_true() * 1e6, out.result.cycle_time, out.wall_time);
+    if let Some(u) = out.result.final_uncertainty_budget {
+        println!(
+            "final budget (standard, um): fit {:.3} probe {:.3} form {:.3} drift {:.3} -> U {:.3}",
+            u.fit * 1e6,
+            u.probe * 1e6,
+            u.form * 1e6,
+            u.drift * 1e6,
+            u.expanded * 1e6
+        );
+    }
+    // The last valid models with what they rest on.
+    let models: Vec<_> =
+        out.log.iter().filter_map(|e| if let Event::Model { estimate, valid: true, .. } = &e.event { Some((e.t, *estimate)) } else { None }).collect();
+    for (t, m) in models.iter().rev().take(if verbose { 12 } else { 3 }).rev() {
+        println!(
+            "model {t:6.2} s: offset {:.2} um dir {:.1} deg, {} points over {:.2} turns, residual rms {:.3} um, offset_std {:.3} um",
+            m.offset * 1e6,
+            m.direction.to_degrees(),
+            m.points,
+            m.covered() / std::f64::consts::TAU,
+            m.residual_rms * 1e6,
+            m.offset_std * 1e6
+        );
+    }
 }
