@@ -27,7 +27,7 @@ const SKIP: &[(&str, &str)] = &[
         "a server runs until stopped; tests/serve.rs starts it on an ephemeral port and checks its startup line",
     ),
     ("ringcenter serve --speed 20 &", "a server runs until stopped; tests/serve.rs starts it on an ephemeral port and checks its startup line"),
-    ("ringcenter serve --speed 5", "a server runs until stopped; tests/page.rs starts it and drives its page in headless Chromium"),
+    ("ringcenter serve --speed 5", "a server runs until stopped; tests/page.rs starts it and drives its page in headless Chromium and Firefox"),
 ];
 
 /// The README's results-store example reads the store its two shell loops build (45 cycles,
