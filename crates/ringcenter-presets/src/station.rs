@@ -42,6 +42,24 @@ pub struct SlidePreset {
     pub stiffness_bandwidth_hz: f64,
     /// Sample period of streamed velocity profiles, ms.
     pub stream_period_ms: f64,
+    /// Gap between the pusher face and the largest surface a loaded part can present (its
+    /// radius plus the largest loading offset) at the ready position the approach ends at, mm;
+    /// the search goes on from there. Above 0 and below the probe's reach past the face
+    /// (stroke less face extension), so the probe can meet that surface.
+    #[serde(default = "default_ready_clearance")]
+    pub ready_clearance_mm: f64,
+    /// Gap between the fully extended probe tip and that largest surface at the park position
+    /// the slide retracts to between parts, mm: what loading needs, instead of the far home.
+    #[serde(default = "default_loading_clearance")]
+    pub loading_clearance_mm: f64,
+}
+
+fn default_ready_clearance() -> f64 {
+    2.0
+}
+
+fn default_loading_clearance() -> f64 {
+    10.0
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -245,6 +263,17 @@ impl StationPreset {
         c.range("probe.line_offset_mm", p.line_offset_mm, -1000.0, 1000.0)?;
         c.range("probe.face_extension_mm", p.face_extension_mm, 0.0, p.stroke_mm)?;
         c.range("probe.lift_off_ms", p.lift_off_ms, 0.0, 1000.0)?;
+        let reach = p.stroke_mm - p.face_extension_mm;
+        if !(sl.ready_clearance_mm.is_finite() && sl.ready_clearance_mm > 0.0 && sl.ready_clearance_mm < reach) {
+            return Err(c.fail(
+                "slide.ready_clearance_mm",
+                format!(
+                    "{} mm must lie above 0 (the pusher must stop short of the part) and below the probe's reach past the pusher face, {reach} mm (probe.stroke_mm less probe.face_extension_mm), so the probe can meet the part",
+                    sl.ready_clearance_mm
+                ),
+            ));
+        }
+        c.range("slide.loading_clearance_mm", sl.loading_clearance_mm, 0.0, 1000.0)?;
         let pu = &self.pusher;
         // Contact stiffness from a soft polymer button (1 N/mm) to steel on steel (1e6 N/mm);
         // the physics step resolves the contact's period only inside that range.
@@ -303,6 +332,19 @@ mod tests {
             assert!(msg.contains("s.toml") && msg.contains(bound), "{msg}");
             assert!(msg.contains(&format!("got {value}")), "names the value {value}: {msg}");
         }
+    }
+
+    #[test]
+    fn a_ready_clearance_the_probe_cannot_reach_across_is_refused() {
+        let base = crate::BUILTIN_STATIONS[0].1;
+        for bad in ["ready_clearance_mm = 0", "ready_clearance_mm = 24.5", "ready_clearance_mm = nan"] {
+            let e = StationPreset::parse(&base.replace("ready_clearance_mm = 2", bad), "s.toml").unwrap_err();
+            let msg = e.to_string();
+            assert_eq!(e.key.as_deref(), Some("slide.ready_clearance_mm"), "{msg}");
+            assert!(msg.contains("24.5 mm") && msg.contains("s.toml"), "{msg}");
+        }
+        let e = StationPreset::parse(&base.replace("loading_clearance_mm = 10", "loading_clearance_mm = -1"), "s.toml").unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("slide.loading_clearance_mm"), "{e}");
     }
 
     #[test]

@@ -49,7 +49,7 @@ fn main() {
         let c = CycleConfig::new(&station, &part);
         (part, c)
     });
-    let spec = BatchSpec { station: station.clone(), parts: parts.collect(), cycles: 25, seed: 1, offset_min: 1e-3, offset_max: 20e-3 };
+    let spec = BatchSpec { station: station.clone(), parts: parts.collect(), cycles: 25, seed: 1, offset_min: 1e-3, offset_max: 20e-3, start_parked: false };
     let t0 = Instant::now();
     run_batch(&spec, &|| {}).unwrap();
     let wall = t0.elapsed().as_secs_f64();

@@ -1,13 +1,12 @@
 //! Experiments on the cycle's settings: `exp CYCLES SEED PART...` runs the batch of `ringcenter
 //! batch` with settings overridden from the environment (FINE_V mm/min, QTRAVEL um, Q0 um,
 //! FINE_BELOW um, STILL_BELOW um, RESPONSE_GAIN, COMP=0|1, EST=0|1, NORUNAWAY=1,
-//! SETTLE s) and prints its table rows, for before/after figures;
-//! PHASES=1 adds the mean time per phase up to the verdict.
+//! SETTLE s, FORM_FIRST=0|1, PARKED=1: the slide starts at the park position) and prints its table rows, for
+//! before/after figures; PHASES=1 adds the mean time per phase up to the verdict, and after it.
 use rayon::prelude::*;
 use ringcenter_presets::{load_part, load_station};
 use ringcenter_runner::batch::{cycle_seed, summarise};
-use ringcenter_runner::run::{random_offset, run_cycle, RunSpec};
-use ringcenter_station::events::{Event, Phase};
+use ringcenter_runner::run::{parked, random_offset, run_cycle, RunSpec};
 use ringcenter_station::CycleConfig;
 use std::collections::BTreeMap;
 
@@ -61,6 +60,9 @@ fn main() {
             if let Some(g) = env("RESPONSE_GAIN") {
                 c.adaptation_config.response_gain = g;
             }
+            if let Some(v) = env("FORM_FIRST") {
+                c.form_turn_before_first_push = v != 0.0;
+            }
             if let Some(s) = env("SETTLE") {
                 c.settle = s;
             }
@@ -81,7 +83,7 @@ fn main() {
                 let s = cycle_seed(seed, &part.name, k);
                 let (offset, direction) = random_offset(s, 1e-3, 20e-3);
                 let spec = RunSpec {
-                    station: station.clone(),
+                    station: if std::env::var("PARKED").is_ok() { parked(&station, &part, &config) } else { station.clone() },
                     part: part.clone(),
                     true_part: None,
                     config: config.clone(),
@@ -109,22 +111,17 @@ fn main() {
             faults.join(", ")
         );
         if std::env::var("PHASES").is_ok() {
+            // Every phase through the end of the cycle (retract and spin-down after the verdict).
             let mut time: BTreeMap<String, f64> = BTreeMap::new();
             for o in &outs {
-                let mut last: Option<(f64, Phase)> = None;
-                for e in o.log.iter().take_while(|e| e.t <= o.result.cycle_time) {
-                    if let Event::Phase { phase } = e.event {
-                        if let Some((t0, p)) = last {
-                            *time.entry(format!("{p:?}")).or_default() += e.t - t0;
-                        }
-                        last = Some((e.t, phase));
-                    }
-                }
-                if let Some((t0, p)) = last {
-                    *time.entry(format!("{p:?}")).or_default() += o.result.cycle_time - t0;
+                for (phase, d) in ringcenter_runner::output::phase_durations(&o.log, o.result.total_time) {
+                    *time.entry(format!("{phase:?}")).or_default() += d;
                 }
             }
-            let line: Vec<String> = time.iter().map(|(p, t)| format!("{p} {:.2}", t / outs.len() as f64)).collect();
+            let n = outs.len() as f64;
+            let total = outs.iter().map(|o| o.result.total_time).sum::<f64>() / n;
+            let line: Vec<String> = time.iter().map(|(p, t)| format!("{p} {:.2}", t / n)).collect();
+            println!("    total (with retract and spin-down) {total:.2} s");
             println!("    phases (s per cycle): {}", line.join(", "));
         }
     }

@@ -20,6 +20,10 @@ pub struct BatchSpec {
     /// Offsets are drawn uniformly from [min, max], m, with a uniform direction.
     pub offset_min: f64,
     pub offset_max: f64,
+    /// Every cycle starts with the slide parked where the previous part's retract leaves it
+    /// ([`crate::run::parked`]), as in production; false: from the station's home, as the
+    /// first part after start-up.
+    pub start_parked: bool,
 }
 
 /// Statistics of a time distribution, s.
@@ -182,7 +186,7 @@ pub fn run_batch_cycles_keeping(
                 let seed = cycle_seed(spec.seed, &part.name, k);
                 let (offset, direction) = random_offset(seed, spec.offset_min, spec.offset_max);
                 let run = RunSpec {
-                    station: spec.station.clone(),
+                    station: if spec.start_parked { crate::run::parked(&spec.station, part, config) } else { spec.station.clone() },
                     part: part.clone(),
                     true_part: None,
                     config: config.clone(),

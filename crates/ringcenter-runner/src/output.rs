@@ -11,8 +11,9 @@ use crate::batch::{BatchSpec, PartStats, TimeStats};
 use crate::run::{RunOutcome, RunSpec};
 use crate::safety::SafetyRecord;
 use ringcenter_core::roundness::{Analysis, Evaluation, FilterKind, Options, Sampling};
-use ringcenter_station::events::{Event, Fault};
+use ringcenter_station::events::{Event, Fault, Phase};
 use ringcenter_station::policy::verdict::Evaluation as Verdict;
+use ringcenter_station::EventLog;
 use schemars::JsonSchema;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -78,6 +79,10 @@ pub struct RunDocument {
     pub wall_time_s: f64,
     /// One record per push, in order.
     pub pushes_log: Vec<PushRecord>,
+    /// Every phase the cycle went through, in order, to the end of its spin-down (where its
+    /// time went: approach, search, following, waiting for the push angle, the push's moves,
+    /// settling, retract).
+    pub phases: Vec<PhaseSpan>,
     /// What the next machine is told (thesis ch. 6): the final revolution's roundness, runout
     /// removed; null when the cycle ended without a full final revolution.
     pub feedforward: Option<FeedforwardRecord>,
@@ -117,11 +122,49 @@ impl RunDocument {
             overshoots: out.overshoots(),
             wall_time_s: out.wall_time,
             pushes_log: pushes_log(out),
+            phases: phase_spans(&out.log, out.result.total_time),
             feedforward,
             feedforward_error,
             safety: out.safety.clone(),
         }
     }
+}
+
+/// One phase of a cycle.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
+pub struct PhaseSpan {
+    pub phase: Phase,
+    /// When it began, s of cycle time.
+    pub start_s: f64,
+    /// How long it lasted, s.
+    pub duration_s: f64,
+}
+
+/// The phases of a cycle's event stream, in order, the last one ending at `end` (s).
+pub fn phase_spans(log: &EventLog, end: f64) -> Vec<PhaseSpan> {
+    let mut spans: Vec<PhaseSpan> = Vec::new();
+    for e in log.iter() {
+        if let Event::Phase { phase } = e.event {
+            if let Some(last) = spans.last_mut() {
+                last.duration_s = e.t - last.start_s;
+            }
+            spans.push(PhaseSpan { phase, start_s: e.t, duration_s: 0.0 });
+        }
+    }
+    if let Some(last) = spans.last_mut() {
+        last.duration_s = (end - last.start_s).max(0.0);
+    }
+    spans
+}
+
+/// The time a cycle spent in each phase to `end` (s), summed over its visits.
+pub fn phase_durations(log: &EventLog, end: f64) -> BTreeMap<Phase, f64> {
+    let mut time = BTreeMap::new();
+    for s in phase_spans(log, end) {
+        *time.entry(s.phase).or_default() += s.duration_s;
+    }
+    time
 }
 
 /// A cycle's result evaluation (OPC 40001-101's ResultEvaluation).

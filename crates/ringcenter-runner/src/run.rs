@@ -84,6 +84,16 @@ pub fn random_offset(seed: u64, min: f64, max: f64) -> (f64, f64) {
     (min + (max - min) * rng.gen::<f64>(), rng.gen::<f64>() * std::f64::consts::TAU - std::f64::consts::PI)
 }
 
+/// The station with its slide at rest, at start-up, where a cycle of `part` parks it
+/// (`CycleConfig::park_position`): the twin starts as the station does between parts of a
+/// production run, instead of at the far home it rests at after switching on.
+pub fn parked(station: &StationPreset, part: &PartPreset, config: &CycleConfig) -> StationPreset {
+    let info = ringcenter_sim::SimParams::new(station, part).info();
+    let mut s = station.clone();
+    s.slide.home_position_mm = config.park_position(&info) * 1e3;
+    s
+}
+
 pub fn run_cycle(spec: &RunSpec) -> Result<RunOutcome, String> {
     let (mut sim, mut cycle) = place(spec)?;
     let mut truth = Truth::new(spec, &sim);

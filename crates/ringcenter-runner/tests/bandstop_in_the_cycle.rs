@@ -21,7 +21,7 @@ fn config(bandstop: bool) -> (ringcenter_presets::StationPreset, ringcenter_pres
 
 fn batch(bandstop: bool) -> PartStats {
     let (station, p, c) = config(bandstop);
-    let spec = BatchSpec { station, parts: vec![(p, c)], cycles: 10, seed: 2, offset_min: 1e-3, offset_max: 20e-3 };
+    let spec = BatchSpec { station, parts: vec![(p, c)], cycles: 10, seed: 2, offset_min: 1e-3, offset_max: 20e-3, start_parked: false };
     run_batch(&spec, &|| {}).unwrap().remove(0)
 }
 

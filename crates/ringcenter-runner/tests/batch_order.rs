@@ -18,6 +18,7 @@ fn a_parts_cycles_are_the_same_alone_or_beside_others() {
         seed: 1234,
         offset_min: 1e-3,
         offset_max: 20e-3,
+        start_parked: false,
     };
     let alone = run_batch_cycles(&spec(vec![p2.clone()]), &|| {}).unwrap();
     let beside = run_batch_cycles(&spec(vec![p1, p2]), &|| {}).unwrap();

@@ -8,7 +8,7 @@ use ringcenter_runner::{run_batch, BatchSpec, PartStats};
 fn batch(name: &str, cycles: usize, seed: u64) -> PartStats {
     let part = common::part(name);
     let config = common::config(&part);
-    let spec = BatchSpec { station: common::station(), parts: vec![(part, config)], cycles, seed, offset_min: 1e-3, offset_max: 20e-3 };
+    let spec = BatchSpec { station: common::station(), parts: vec![(part, config)], cycles, seed, offset_min: 1e-3, offset_max: 20e-3, start_parked: false };
     run_batch(&spec, &|| {}).unwrap().remove(0)
 }
 

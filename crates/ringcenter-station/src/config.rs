@@ -55,6 +55,13 @@ pub struct CycleConfig {
     /// With the form subtracted, a push below `full_revolution_below` waits for this arc
     /// only, rad.
     pub corrected_min_arc: f64,
+    /// The first push waits for a model over the whole first turn, which teaches the form map
+    /// (issue 13, lever 2): on for the heavy family, off for light parts, which push on the
+    /// first valid partial-turn model and learn the form on a later window's full turn (the
+    /// verdict always waits for a full revolution). Measured in docs/cycle.md, "Cycle time
+    /// (issue 13)": part 4 pushed early lost time (its coarse pushes, planned from a short
+    /// arc, land worse and its fine regime's quanta cost 3.6 s each).
+    pub form_turn_before_first_push: bool,
     /// The jump-in stops this short of the part's expected surface: the thesis's 500 um at
     /// large offsets, shrinking with the offset and the model's band to `safety_gap_min`.
     pub safety_gap_min: f64,
@@ -97,8 +104,12 @@ pub struct CycleConfig {
     pub follow_ki: f64,
     /// Slide velocity while searching for the part, m/s.
     pub search_velocity: f64,
-    /// Clearance between the pusher and the largest possible surface after the approach, m.
+    /// Clearance between the pusher and the largest possible surface after the approach (the
+    /// ready position), m (station preset `slide.ready_clearance_mm`).
     pub approach_clearance: f64,
+    /// Clearance between the fully extended probe tip and the largest possible surface where
+    /// the slide parks between parts, m (station preset `slide.loading_clearance_mm`).
+    pub loading_clearance: f64,
     pub spindle_safety_factor: f64,
     /// The table turns no faster than lets the surface move at this fraction of the slide's
     /// top speed along the probe line (offset times table rate).
@@ -371,6 +382,7 @@ impl CycleConfig {
             full_revolution_below: 30e-6,
             learn_form: true,
             corrected_min_arc: std::f64::consts::PI,
+            form_turn_before_first_push: heavy,
             safety_gap_min: 20e-6,
             part_radius: part.radius_m(),
             part_mass: part.mass_kg,
@@ -393,7 +405,8 @@ impl CycleConfig {
             follow_kp: gains.follow_kp,
             follow_ki: gains.follow_ki,
             search_velocity: 20e-3,
-            approach_clearance: 2e-3,
+            approach_clearance: station.slide.ready_clearance_mm * 1e-3,
+            loading_clearance: station.slide.loading_clearance_mm * 1e-3,
             spindle_safety_factor: 2.0,
             follow_reach: 0.7,
             // A heavy part's fine regime: its last few quanta (five, or the 150 um the 18.9 kg
@@ -500,15 +513,16 @@ impl CycleConfig {
                 self.part_mass, self.mu_kinetic, self.probe_force_at_face, fk
             ));
         }
-        // Loading: the slide must reach past the largest part with its offset.
-        let reach = self.part_radius + self.max_offset + self.approach_clearance;
-        if reach > info.slide_max_position {
+        // Loading: the slide must park with the probe clear of the largest part with its offset.
+        let park = self.park_position(info);
+        if park > info.slide_max_position {
             return Err(format!(
-                "the part (OD {:.1} mm) does not fit the station: the approach needs the slide at {:.1} mm (radius, {:.0} mm of loading offset and {:.0} mm clearance) and it travels to {:.1} mm",
+                "the part (OD {:.1} mm) does not fit the station: loading needs the slide parked at {:.1} mm (radius, {:.0} mm of loading offset, the probe's {:.1} mm reach past the pusher and {:.0} mm loading clearance) and it travels to {:.1} mm",
                 2e3 * self.part_radius,
-                reach * 1e3,
+                park * 1e3,
                 self.max_offset * 1e3,
-                self.approach_clearance * 1e3,
+                (info.probe_stroke - self.face_extension) * 1e3,
+                self.loading_clearance * 1e3,
                 info.slide_max_position * 1e3
             ));
         }
@@ -520,6 +534,19 @@ impl CycleConfig {
             ));
         }
         Ok(())
+    }
+
+    /// Where the approach ends, m (world x of the pusher face): the ready clearance outside the
+    /// largest surface a loaded part can present.
+    pub fn ready_position(&self) -> f64 {
+        self.part_radius + self.max_offset + self.approach_clearance
+    }
+
+    /// Where the slide parks between parts, m: the fully extended probe tip the loading
+    /// clearance outside that surface. A cycle retracts here, and the next part's approach
+    /// starts here (the station's home is only where the slide rests at start-up).
+    pub fn park_position(&self, info: &StationInfo) -> f64 {
+        self.part_radius + self.max_offset + (info.probe_stroke - self.face_extension) + self.loading_clearance
     }
 
     /// The model the friction estimate inverts: the nominal part on the slide's loop.
@@ -546,7 +573,7 @@ mod tests {
         // The thesis's light rings slide with a slow pusher; its 18.9 kg ring and the 70 kg end
         // of the design range move by breakaway quanta, larger for the heavier part.
         let light = CycleConfig::new(&station, &part(0.77));
-        assert!(light.quantum.is_none() && light.fine_velocity.is_none() && light.replan_while_waiting);
+        assert!(light.quantum.is_none() && light.fine_velocity.is_none() && light.replan_while_waiting && !light.form_turn_before_first_push);
         let heavy = CycleConfig::new(&station, &part(18.9));
         let heavier = CycleConfig::new(&station, &part(70.0));
         let (q, qq) = (heavy.quantum.unwrap(), heavier.quantum.unwrap());
@@ -557,6 +584,7 @@ mod tests {
         let v = heavy.fine_velocity.unwrap() * 6e4;
         assert!(v > 80.0 && v < 250.0, "{v} mm/min");
         assert!(!heavy.replan_while_waiting && heavy.still_table_below.is_some() && light.still_table_below.is_none());
+        assert!(heavy.form_turn_before_first_push && heavier.form_turn_before_first_push);
     }
 
     #[test]

@@ -10,7 +10,7 @@ use ringcenter_core::planning::adaptation::AdaptationEvent;
 use serde::{Deserialize, Serialize};
 
 /// States of the cycle.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Phase {
     Idle,

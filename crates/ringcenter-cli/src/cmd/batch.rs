@@ -81,7 +81,7 @@ pub fn run(a: BatchArgs) -> Outcome {
     let store = a.db.as_deref().map(super::store_flags::open_for_writing).transpose()?.map(std::sync::Mutex::new);
     let total = (a.cycles as u64).saturating_mul(parts.len() as u64);
     let bar = crate::progress::bar(total, "cycles", a.json);
-    let spec = BatchSpec { station, parts, cycles: a.cycles, seed: a.seed, offset_min: lo * 1e-3, offset_max: hi * 1e-3 };
+    let spec = BatchSpec { station, parts, cycles: a.cycles, seed: a.seed, offset_min: lo * 1e-3, offset_max: hi * 1e-3, start_parked: a.cycle.start_parked };
     let wall = std::time::Instant::now();
     let keep = |run: &ringcenter_runner::RunSpec, out: &ringcenter_runner::RunOutcome| super::store_flags::keep(store.as_ref(), run, out);
     let batches = run_batch_cycles_keeping(&spec, &|| bar.inc(1), &keep).map_err(|e| fault(format!("a cycle of the batch stopped: {e}")))?;

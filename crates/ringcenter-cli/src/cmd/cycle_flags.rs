@@ -51,6 +51,11 @@ pub struct CycleFlags {
     /// experiment, thesis Fig 6.9-6.10), um, within +-1000.
     #[arg(long, allow_negative_numbers = true, value_name = "E", default_value_t = 0.0)]
     pub following_gap_error_um: f64,
+    /// Start with the twin's slide parked where the previous part's retract leaves it (the
+    /// part's park position, `slide.loading_clearance_mm`), as every part but the first of a
+    /// production run does; without it the slide starts at the station's home.
+    #[arg(long)]
+    pub start_parked: bool,
     /// Give up after this much simulated time, s (above 0, at most 3600).
     #[arg(long, allow_negative_numbers = true, default_value_t = 60.0)]
     pub timeout_s: f64,

@@ -119,6 +119,7 @@ pub fn run(a: RunArgs) -> Outcome {
         ringcenter_store::record::check_serial(s).map_err(|e| bad_input(format!("--serial: {e}")))?;
     }
     let mut store = a.db.as_deref().map(super::store_flags::open_for_writing).transpose()?;
+    let station = if a.cycle.start_parked { ringcenter_runner::run::parked(&station, &part, &config) } else { station };
     let spec = RunSpec {
         station,
         part: part.clone(),

@@ -161,7 +161,6 @@ pub struct Cycle {
     /// term compares later models with it).
     half_turn: Option<Estimate>,
     result: Option<CycleResult>,
-    start_slide: f64,
     /// Probe gap left at the end of the last stroke, for the adaptation's miss rule.
     pending_gap: f64,
     /// The spindle reaches its commanded speed at this time; pushes wait for it.
@@ -252,7 +251,6 @@ impl Cycle {
             sent: Vec::with_capacity(8),
             stop: None,
             result: None,
-            start_slide: 0.0,
             pending_gap: 0.0,
             spindle_settled_at: 0.0,
             resume_speed: 0.0,
@@ -447,7 +445,6 @@ impl Cycle {
 
         match self.phase {
             Phase::Idle => {
-                self.start_slide = slide;
                 let speed = match self.cfg.spindle_override {
                     Some(w) => w,
                     None => match self.spindle.choose(self.cfg.max_offset) {
@@ -460,7 +457,7 @@ impl Cycle {
                 };
                 self.set_spindle(t, speed, self.cfg.max_offset, station);
                 self.enter(t, Phase::SpinUp);
-                let target = (self.cfg.part_radius + self.cfg.max_offset + self.cfg.approach_clearance).min(self.info.slide_max_position);
+                let target = self.cfg.ready_position();
                 let v = self.info.slide_max_velocity;
                 if self.command(t, station, Command::SlideMove { target, velocity: v, accel: self.info.slide_max_accel }) {
                     self.enter(t, Phase::Approach);
@@ -637,9 +634,10 @@ impl Cycle {
                 }
             }
             Phase::Retract => {
-                // Stopped (SlideStop issued on entry), then back to where the cycle began.
+                // Stopped (SlideStop issued on entry), then back only as far as loading needs:
+                // the park position, where the next part's approach starts.
                 if fb.slide_mode == ringcenter_hal::SlideMode::Hold {
-                    let target = self.start_slide.clamp(self.info.slide_min_position, self.info.slide_max_position);
+                    let target = self.cfg.park_position(&self.info);
                     if self.retract_commanded || (slide - target).abs() < 1e-4 {
                         let _ = station.command(Command::SpindleSpeed { speed: 0.0, accel: self.info.spindle_max_accel });
                         self.enter(t, Phase::SpinDown);
@@ -649,6 +647,9 @@ impl Cycle {
                         if station.command(cmd).is_err() {
                             self.enter(t, Phase::SpinDown);
                         }
+                        // The spin-down overlaps the retract (issue 13, lever 6): nothing is
+                        // measured any more, and the table decelerates as it would after it.
+                        let _ = station.command(Command::SpindleSpeed { speed: 0.0, accel: self.info.spindle_max_accel });
                     }
                 }
             }

@@ -53,7 +53,8 @@ pub enum Rule {
     /// [`when`]: just above the tolerance a quantum push throws the part a quantum out; see
     /// the whole turn first, it may be centred already.
     WaitFullTurnBeforeQuantum,
-    /// [`when`]: the first window measures a whole turn, so the form is known for every push.
+    /// [`when`]: the first window measures a whole turn, so the form is known for every push
+    /// (the heavy family: `CycleConfig::form_turn_before_first_push`).
     WaitFirstTurnLearnsForm,
     /// [`when`]: a quantum push lands off by its model's error: wait for a precise model.
     WaitPreciseModelBeforeQuantum,

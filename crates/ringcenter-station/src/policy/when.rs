@@ -29,8 +29,9 @@ pub fn wait_for_arc(cfg: &CycleConfig, memory: &Memory, e: &Estimate, window_cor
     if e.offset < cfg.full_revolution_below && e.covered() + 1e-9 < arc_needed {
         return Some(rule);
     }
-    // The first window measures a whole turn, so the form is known for every push after.
-    if cfg.learn_form && memory.pushes == 0 && e.covered() + 1e-9 < TAU {
+    // The first window measures a whole turn, so the form is known for every push after (the
+    // heavy family; light parts push at once, `CycleConfig::form_turn_before_first_push`).
+    if cfg.learn_form && cfg.form_turn_before_first_push && memory.pushes == 0 && e.covered() + 1e-9 < TAU {
         return Some(Rule::WaitFirstTurnLearnsForm);
     }
     None
@@ -75,9 +76,12 @@ mod tests {
 
     #[test]
     fn small_offsets_wait_for_their_arc_and_the_first_turn_learns_the_form() {
+        // A light part pushes on its first partial-turn model; a heavy one sees the first turn.
         let cfg = config(0.77);
         let mut memory = Memory::new(&cfg);
-        assert_eq!(wait_for_arc(&cfg, &memory, &model(5e-3, 0.5), false), Some(Rule::WaitFirstTurnLearnsForm));
+        assert_eq!(wait_for_arc(&cfg, &memory, &model(5e-3, 0.5), false), None);
+        let heavy = config(18.9);
+        assert_eq!(wait_for_arc(&heavy, &Memory::new(&heavy), &model(5e-3, 0.5), false), Some(Rule::WaitFirstTurnLearnsForm));
         memory.pushes = 1;
         assert_eq!(wait_for_arc(&cfg, &memory, &model(5e-3, 0.5), false), None);
         assert_eq!(wait_for_arc(&cfg, &memory, &model(20e-6, 0.5), false), Some(Rule::WaitFullTurnBeforeSmallPush));
