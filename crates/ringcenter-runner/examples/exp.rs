@@ -2,7 +2,7 @@
 //! batch` with settings overridden from the environment (FINE_V mm/min, QTRAVEL um, Q0 um,
 //! FINE_BELOW um, STILL_BELOW um, RESPONSE_GAIN, COMP=0|1, EST=0|1, NORUNAWAY=1,
 //! SETTLE s, FORM_FIRST=0|1, PARKED=1: the slide starts at the park position) and prints its table rows, for
-//! before/after figures; PHASES=1 adds the mean time per phase up to the verdict, and after it.
+//! before/after figures, and the cycles that did not end truly centred; PHASES=1 adds the mean time per phase up to the verdict, and after it.
 use rayon::prelude::*;
 use ringcenter_presets::{load_part, load_station};
 use ringcenter_runner::batch::{cycle_seed, summarise};
@@ -110,6 +110,18 @@ fn main() {
             r.overshoots_per_cycle,
             faults.join(", ")
         );
+        // The cycles that did not end truly centred, to replay with `try PART kN SEED`.
+        for (k, o) in outs.iter().enumerate() {
+            if !(o.result.centered && o.final_offset_true() <= config.tolerance) {
+                let fault = o.result.fault.as_ref().map_or("none".to_string(), |f| f.name().to_string());
+                println!(
+                    "    cycle {k}: centred {}, fault {fault}, true final {:.2} um, {} pushes",
+                    o.result.centered,
+                    o.final_offset_true() * 1e6,
+                    o.pushes.len()
+                );
+            }
+        }
         if std::env::var("PHASES").is_ok() {
             // Every phase through the end of the cycle (retract and spin-down after the verdict).
             let mut time: BTreeMap<String, f64> = BTreeMap::new();

@@ -1,6 +1,6 @@
 //! One cycle push by push with the truth: `try PART OFFSET_MM SEED [DIR]`, or `try PART kN
 //! [BATCH_SEED]` for cycle N of `ringcenter batch --seed BATCH_SEED` (default 1000; VERBOSE=1
-//! adds the plan, the push outcome and the adaptation events); `try sweep-SEED` runs the
+//! adds the plan, the push outcome and the adaptation events; PARKED=1 starts the slide parked); `try sweep-SEED` runs the
 //! design-range sweep's cycle SEED.
 use ringcenter_presets::*;
 use ringcenter_runner::run::*;
@@ -32,6 +32,8 @@ fn main() {
     let spec = match sweep_seed {
         Some(s) => ringcenter_runner::sweep::spec(&station, s),
         None => {
+            // PARKED=1: the slide starts at the part's park position, as `batch --start-parked`.
+            let station = if std::env::var("PARKED").is_ok() { parked(&station, &part, &config) } else { station };
             RunSpec { station, part, true_part: None, config, seed, offset: off * 1e-3, direction: dir, pacing: Default::default(), injections: Vec::new() }
         }
     };

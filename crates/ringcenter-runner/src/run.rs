@@ -95,10 +95,20 @@ pub fn parked(station: &StationPreset, part: &PartPreset, config: &CycleConfig) 
 }
 
 pub fn run_cycle(spec: &RunSpec) -> Result<RunOutcome, String> {
+    run_cycle_tapped(spec, |_| {})
+}
+
+/// `run_cycle`, with `tap` seeing the twin after every tick (tests read its oracle there: the
+/// commanded motion of a clean run, say).
+pub fn run_cycle_tapped(spec: &RunSpec, mut tap: impl FnMut(&FaultInjector<SimStation>)) -> Result<RunOutcome, String> {
     let (mut sim, mut cycle) = place(spec)?;
     let mut truth = Truth::new(spec, &sim);
     let wall = std::time::Instant::now();
-    let run = run_virtual(&mut sim, &mut cycle, spec.pacing, |s, events| truth.observe(s, events), |_| {}).map_err(|e| e.to_string())?;
+    let observer = |s: &FaultInjector<SimStation>, events: &[ringcenter_station::Timed]| {
+        truth.observe(s, events);
+        tap(s);
+    };
+    let run = run_virtual(&mut sim, &mut cycle, spec.pacing, observer, |_| {}).map_err(|e| e.to_string())?;
     truth.outcome(spec, sim, &cycle, run.result, run.stats, wall.elapsed().as_secs_f64())
 }
 

@@ -23,7 +23,7 @@
 
 use rayon::prelude::*;
 use ringcenter_presets::{load_part, load_station, StationPreset};
-use ringcenter_runner::run::{random_offset, run_cycle, RunOutcome, RunSpec};
+use ringcenter_runner::run::{random_offset, run_cycle, run_cycle_tapped, RunOutcome, RunSpec};
 use ringcenter_runner::safety::{rest_bounds, Verdict};
 use ringcenter_station::events::{Event, Phase};
 use ringcenter_station::policy::verdict::Evaluation;
@@ -56,7 +56,7 @@ enum Moment {
 struct Case {
     /// `KIND` or `KIND:ARG`; several injections separated by `,`, each `+ms` after the moment.
     spec: &'static str,
-    expect: fn(Moment, bool) -> Expect,
+    expect: fn(Moment, bool, &At) -> Expect,
 }
 
 use Expect::*;
@@ -66,13 +66,26 @@ const WATCHDOG_MS: f64 = 30.0;
 /// The matrix's rows. Bounds: the rule's own, plus one period for the tick the effect falls in.
 const CASES: &[Case] = &[
     // The link: the executor's stale bound (the watchdog time), then the cycle's stop.
-    Case { spec: "comm-loss", expect: |_, _| Detect(&["communication_loss"], WATCHDOG_MS + 10.0) },
-    Case { spec: "frame-drop", expect: |_, _| RideThrough },
-    Case { spec: "frame-drop:5", expect: |_, _| Detect(&["stale_feedback"], WATCHDOG_MS + 10.0) },
-    // A deaf drive is seen once its commands would have moved it 0.5 mm: at once when pushing,
-    // within a few periods while following a turning part; a centred part's follower hardly
-    // moves, so at the verdict's retract.
-    Case { spec: "commands-ignored", expect: |m, _| Detect(&["drive_not_following"], if m == Moment::Verifying { 1000.0 } else { 100.0 }) },
+    Case { spec: "comm-loss", expect: |_, _, _| Detect(&["communication_loss"], WATCHDOG_MS + 10.0) },
+    Case { spec: "frame-drop", expect: |_, _, _| RideThrough },
+    Case { spec: "frame-drop:5", expect: |_, _, _| Detect(&["stale_feedback"], WATCHDOG_MS + 10.0) },
+    // A deaf drive is seen once its commands would have moved it 0.5 mm off where it goes on
+    // by itself: at once when pushing; while following a turning part, when the commanded
+    // motion has left its line by that much (`At::deaf_follow_ms`, from the clean run); a
+    // centred part's follower hardly moves, so at the verdict's retract.
+    Case {
+        spec: "commands-ignored",
+        expect: |m, _, at| {
+            Detect(
+                &["drive_not_following"],
+                match m {
+                    Moment::Following => at.deaf_follow_ms,
+                    Moment::MidPush => 100.0,
+                    Moment::Verifying => 1000.0,
+                },
+            )
+        },
+    },
     // Frozen: 5 periods once a still part's model says the reading had to move 20 counts, 2
     // periods pressed without force in contact, at the latest the 41 readings its noise needs.
     // A light part's push leaves it flying, neither pressed nor modelled: the judge of the push
@@ -81,36 +94,42 @@ const CASES: &[Case] = &[
     // end's flag, which is how a dead channel reads.
     Case {
         spec: "probe-stuck",
-        expect: |m, heavy| Detect(if m == Moment::MidPush && !heavy { &["probe_stuck", "probe_dead", "part_runs_away"] } else { &["probe_stuck"] }, 420.0),
+        expect: |m, heavy, _| Detect(if m == Moment::MidPush && !heavy { &["probe_stuck", "probe_dead", "part_runs_away"] } else { &["probe_stuck"] }, 420.0),
     },
-    Case { spec: "probe-spike", expect: |_, _| RideThrough },
+    Case { spec: "probe-spike", expect: |_, _, _| RideThrough },
     // A storm: six 10 mm spikes 20 ms apart, the sixth within the last 50 readings.
     Case {
         spec: "probe-spike:10,probe-spike:10+20,probe-spike:10+40,probe-spike:10+60,probe-spike:10+80,probe-spike:10+100",
-        expect: |m, _| if m == Moment::MidPush { DetectOrRide(&["probe_spikes"], 110.0) } else { Detect(&["probe_spikes"], 110.0) },
+        expect: |m, _, _| if m == Moment::MidPush { DetectOrRide(&["probe_spikes"], 110.0) } else { Detect(&["probe_spikes"], 110.0) },
     },
-    Case { spec: "probe-over-range", expect: |_, _| Detect(&["probe_over_range"], 40.0) },
-    Case { spec: "probe-dead", expect: |_, _| Detect(&["probe_dead"], 40.0) },
+    Case { spec: "probe-over-range", expect: |_, _, _| Detect(&["probe_over_range"], 40.0) },
+    Case { spec: "probe-dead", expect: |_, _, _| Detect(&["probe_dead"], 40.0) },
     // At the next push's sustained contact (a heavy part's), at the latest by the missing
     // floor (890 readings); the cycle may end first.
     Case {
         spec: "force-dead",
-        expect: |m, heavy| if heavy && m != Moment::Verifying { Detect(&["force_sensor_dead"], 8910.0) } else { DetectOrRide(&["force_sensor_dead"], 8910.0) },
+        expect: |m, heavy, _| {
+            if heavy && m != Moment::Verifying {
+                Detect(&["force_sensor_dead"], 8910.0)
+            } else {
+                DetectOrRide(&["force_sensor_dead"], 8910.0)
+            }
+        },
     },
-    Case { spec: "force-spike", expect: |_, _| Detect(&["collision"], 10.0) },
+    Case { spec: "force-spike", expect: |_, _, _| Detect(&["collision"], 10.0) },
     // 1000 N outside a push is unplanned contact; in a light part's push far beyond its model
     // (158 N): a collision. The heavy part's model allows 1060 N: its case is 1500 N.
-    Case { spec: "force-spike:1000", expect: |m, _| Detect(if m == Moment::MidPush { &["collision"] } else { &["unplanned_contact"] }, 10.0) },
-    Case { spec: "force-spike:1500", expect: |m, _| Detect(if m == Moment::MidPush { &["collision"] } else { &["unplanned_contact"] }, 10.0) },
-    Case { spec: "encoder-jump", expect: |_, _| Detect(&["encoder_jump"], 10.0) },
-    Case { spec: "spindle-stall", expect: |_, _| Detect(&["spindle_stall"], 30.0) },
-    Case { spec: "slide-following-error", expect: |_, _| Detect(&["drive_not_following"], 20.0) },
+    Case { spec: "force-spike:1000", expect: |m, _, _| Detect(if m == Moment::MidPush { &["collision"] } else { &["unplanned_contact"] }, 10.0) },
+    Case { spec: "force-spike:1500", expect: |m, _, _| Detect(if m == Moment::MidPush { &["collision"] } else { &["unplanned_contact"] }, 10.0) },
+    Case { spec: "encoder-jump", expect: |_, _, _| Detect(&["encoder_jump"], 10.0) },
+    Case { spec: "spindle-stall", expect: |_, _, _| Detect(&["spindle_stall"], 30.0) },
+    Case { spec: "slide-following-error", expect: |_, _, _| Detect(&["drive_not_following"], 20.0) },
     // A knock: 20 mm/s moves the part 0.14 mm, 100 mm/s 3.4 mm. The small one changes the
     // probe's reading by less than a part turning 14 mm off the axis does in a period.
-    Case { spec: "part-knock", expect: |_, _| Any },
+    Case { spec: "part-knock", expect: |_, _, _| Any },
     Case {
         spec: "part-knock:100",
-        expect: |m, _| {
+        expect: |m, _, _| {
             if m == Moment::MidPush {
                 DetectOrRide(&["part_knocked", "part_slipped"], 2000.0)
             } else {
@@ -119,8 +138,8 @@ const CASES: &[Case] = &[
         },
     },
     // 50 ms of work: more than a period late; 7 ms: over the tick budget of 5 ms.
-    Case { spec: "planning-overrun", expect: |_, _| Detect(&["deadline_missed"], 50.0) },
-    Case { spec: "planning-overrun:7", expect: |_, _| Detect(&["planning_overrun"], 7.0) },
+    Case { spec: "planning-overrun", expect: |_, _, _| Detect(&["deadline_missed"], 50.0) },
+    Case { spec: "planning-overrun:7", expect: |_, _, _| Detect(&["planning_overrun"], 7.0) },
 ];
 
 /// How long a case's fault cannot be seen, ms: a fault of the probe's readings of the part
@@ -149,11 +168,55 @@ struct At {
     moment: Moment,
     t: f64,
     lifted_ms: f64,
+    /// How long after the moment a drive that ignores its commands is seen while following,
+    /// ms (`deaf_follow_ms`).
+    deaf_follow_ms: f64,
+}
+
+/// The bound on seeing a drive that ignores its commands from `at` on, ms, from the clean
+/// run's commanded slide motion (the motion board's reference velocity, tick by tick).
+///
+/// A deaf drive goes on at the velocity it was last given, `v0` (the command of the last tick
+/// before `at`), while the station's shadow replays the commands; the check
+/// (`cycle::plausibility`, `SLIDE_FOLLOWING`) fires when the two are more than 0.5 mm apart
+/// (the force term is nil: the pusher is off the part while following). In the clean run the
+/// commands track the surface, so their departure from the line `v0 (t - t0)` is what the deaf
+/// drive misses. In the faulted run the follower sees the surface run away from the probe by
+/// just that departure and asks for more in the same direction (its proportional and integral
+/// terms, 30/s and 200/s^2), so the shadow leaves the deaf drive at least as fast as the clean
+/// commands leave their line: the tick at which the clean departure passes 0.5 mm bounds the
+/// detection. Counted from the first effect (the first ignored command, one period after
+/// `t0`), plus the one period of the reading that shows it: the crossing's tick less `t0`.
+/// Measured on seed 3: part 1 detected after 110 ms of 140, part 4 after 80 of 110 (the
+/// follower's reaction is the 30 ms).
+///
+/// How soon that is depends on where the commanded motion is in the part's turn, not on the
+/// rule: 13.9 mm off at 32 rpm the surface's radial acceleration is up to e w^2 = 156 mm/s^2,
+/// which departs 0.5 mm in 80 ms, while at the top of its radial velocity the departure grows
+/// with the cube of the time (180 ms). Part 1's following moment (2.715 s) is such a top since
+/// its light-part cycle pushes on the first valid partial-turn model (issue 13, lever 2): the
+/// table is then sped up from 32 toward 60 rpm (from 2.6 s), which holds the commanded slide
+/// velocity at its peak of 52 mm/s till 2.72 s; waiting for the first full turn (the table at
+/// 32 rpm throughout) the commands were already slowing by 65 mm/s^2 there, detected after 80
+/// ms of 110.
+fn deaf_follow_ms(trace: &[(f64, f64)], at: f64) -> f64 {
+    let start = trace.iter().rposition(|&(t, _)| t <= at).expect("the clean run is traced from its start");
+    let (t0, v0) = trace[start];
+    let mut departure = 0.0;
+    for w in trace[start..].windows(2) {
+        let ((ta, va), (tb, vb)) = (w[0], w[1]);
+        departure += (0.5 * (va + vb) - v0) * (tb - ta);
+        if departure.abs() > ringcenter_station::cycle::plausibility::SLIDE_FOLLOWING {
+            // Whole ms: the ticks' times are sums of periods.
+            return ((tb - t0) * 1e3).round();
+        }
+    }
+    f64::INFINITY
 }
 
 /// The three moments of the clean run: following, mid-way through the first push's controlled
 /// move, and verifying.
-fn moments(clean: &RunOutcome) -> [At; 3] {
+fn moments(clean: &RunOutcome, trace: &[(f64, f64)]) -> [At; 3] {
     let ev = &clean.log.events;
     let phases: Vec<(f64, Phase)> = ev
         .iter()
@@ -173,9 +236,9 @@ fn moments(clean: &RunOutcome) -> [At; 3] {
     let landing = phases[cm..].iter().position(|&(_, q)| q == Phase::LowerProbe).map(|k| phases[cm + k + 1].0);
     let lifted_ms = landing.map_or(0.0, |l| (l - push) * 1e3);
     [
-        At { moment: Moment::Following, t: mid(follow + 0.3), lifted_ms: 0.0 },
-        At { moment: Moment::MidPush, t: push, lifted_ms },
-        At { moment: Moment::Verifying, t: mid(centred - 0.5), lifted_ms: 0.0 },
+        At { moment: Moment::Following, t: mid(follow + 0.3), lifted_ms: 0.0, deaf_follow_ms: deaf_follow_ms(trace, mid(follow + 0.3)) },
+        At { moment: Moment::MidPush, t: push, lifted_ms, deaf_follow_ms: f64::NAN },
+        At { moment: Moment::Verifying, t: mid(centred - 0.5), lifted_ms: 0.0, deaf_follow_ms: f64::NAN },
     ]
 }
 
@@ -199,7 +262,7 @@ fn run_case(base: &RunSpec, station: &StationPreset, heavy: bool, when: At, case
     let spec = RunSpec { injections: injections(case.spec, at), ..base.clone() };
     let out = run_cycle(&spec).unwrap_or_else(|e| panic!("{} at {at}: {e}", case.spec));
     let r = out.safety.clone().expect("a safety record");
-    let expect = (case.expect)(moment, heavy);
+    let expect = (case.expect)(moment, heavy, &when);
     let mut bad = Vec::new();
     let mut fail = |what: String| bad.push(format!("{} {:?} {}: {what}", base.part.name, moment, case.spec));
     let detected = r.fault_detected_after_ms.unwrap_or(f64::NAN);
@@ -316,8 +379,14 @@ fn run_case(base: &RunSpec, station: &StationPreset, heavy: bool, when: At, case
 fn matrix(part: &str, heavy: bool) {
     let station = load_station("thesis-prototype").unwrap();
     let base = spec_for(&station, part);
-    let clean = run_cycle(&base).unwrap();
-    let moments = moments(&clean);
+    // The clean run, with the motion board's reference velocity tick by tick.
+    let mut trace = Vec::new();
+    let clean = run_cycle_tapped(&base, |s| {
+        let o = s.inner().oracle();
+        trace.push((o.time, o.slide_reference_velocity));
+    })
+    .unwrap();
+    let moments = moments(&clean, &trace);
     let rows: Vec<(At, &Case)> = moments
         .iter()
         .flat_map(|&at| {
