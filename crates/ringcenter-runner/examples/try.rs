@@ -18,10 +18,12 @@ fn main() {
             let batch_seed = args.get(3).map(|s| s.parse().unwrap()).unwrap_or(1000);
             let s = ringcenter_runner::batch::cycle_seed(batch_seed, &part.name, k.parse().unwrap());
             let (o, d) = random_offset(s, 1e-3, 20e-3);
-            (o * 1e3, s, d)
+            // Metres as the batch draws them (a round trip through mm changes the last bit, and
+            // a long cycle diverges from it).
+            (o, s, d)
         }
         None => (
-            args.get(2).map(|s| s.parse().unwrap()).unwrap_or(5.0),
+            args.get(2).map(|s| s.parse::<f64>().unwrap()).unwrap_or(5.0) * 1e-3,
             args.get(3).map(|s| s.parse().unwrap()).unwrap_or(1),
             args.get(4).map(|s| s.parse().unwrap()).unwrap_or(0.7),
         ),
@@ -34,7 +36,7 @@ fn main() {
         None => {
             // PARKED=1: the slide starts at the part's park position, as `batch --start-parked`.
             let station = if std::env::var("PARKED").is_ok() { parked(&station, &part, &config) } else { station };
-            RunSpec { station, part, true_part: None, config, seed, offset: off * 1e-3, direction: dir, pacing: Default::default(), injections: Vec::new() }
+            RunSpec { station, part, true_part: None, config, seed, offset: off, direction: dir, pacing: Default::default(), injections: Vec::new() }
         }
     };
     println!("{}", spec.part.description);

@@ -48,13 +48,18 @@ pub fn quantum_travel(cfg: &CycleConfig, memory: &Memory) -> f64 {
 
 /// The quantum the endgame plans with, m: the largest single move of the quantum pushes once
 /// one has been seen (those on the plateau agree within a few percent, those on its foot are
-/// smaller); before that the planner model's guess, grown with the square root of the measured
+/// smaller), and from two on the second largest, so that one misjudged move does not set it
+/// (the 70 kg ring, cycle 709 of `batch --seed 1000 --start-parked`: one push judged at 97.4 um
+/// among ten of 89.3-90.4, truly all 89.8; planned with 97.4, every oblique push from d landed
+/// sqrt(d^2 + m^2 - m d^2 / q) off, which is d again at d = sqrt(m q) = 93.5 um, until the
+/// timeout); before that the planner model's guess, grown with the square root of the measured
 /// breakaway force over the nominal (the carriage's compliance takes a share of the jump: on
 /// the twin the quantum grows by 1.5-1.7 for 2.4 times the friction); None without quanta.
 pub fn quantum(cfg: &CycleConfig, memory: &Memory) -> Option<f64> {
     let q = cfg.quantum?;
-    if let Some(&seen) = memory.quantum_seen.last() {
-        return Some(seen);
+    let n = memory.quantum_seen.len();
+    if n > 0 {
+        return Some(memory.quantum_seen[n.saturating_sub(2)]);
     }
     let nominal = cfg.mu_static * cfg.part_mass * ringcenter_core::planning::G;
     Some(q.initial * breakaway_force(memory).map_or(1.0, |f| (f / nominal).sqrt()))

@@ -213,7 +213,7 @@ mod tests {
     }
 
     #[test]
-    fn the_quantum_is_the_largest_single_move() {
+    fn the_quantum_is_the_largest_single_move_then_the_second_largest() {
         let cfg = config(18.9);
         let mut memory = Memory::new(&cfg);
         let quantum = |m: &Memory| crate::policy::endgame::quantum(&cfg, m);
@@ -223,14 +223,17 @@ mod tests {
         // is taken as the breakaway force, which scales the guess no more: it is seen).
         learn(&cfg, &mut memory, &p, 1.1 * q0, 0.05);
         assert_eq!(quantum(&memory), Some(1.1 * q0));
-        // The largest single move: a shorter one stopped on the plateau's foot and asks for
-        // more travel; one within a few percent joins the sightings.
+        // A shorter one stopped on the plateau's foot and asks for more travel; one within a
+        // few percent joins the sightings, and from two on the quantum is the second largest.
         learn(&cfg, &mut memory, &p, 0.8 * q0, 0.05);
         assert_eq!((quantum(&memory), memory.quantum_travel_shift), (Some(1.1 * q0), QUANTUM_SHIFT_UP));
         learn(&cfg, &mut memory, &p, 1.05 * q0, 0.05);
-        assert_eq!(quantum(&memory), Some(1.1 * q0));
+        assert_eq!(quantum(&memory), Some(1.05 * q0));
         assert_eq!(memory.quantum_seen.len(), 2);
         assert_eq!(memory.quantum_turns.len(), 2);
+        // One move judged 20 % long (not two quanta) does not set the quantum.
+        learn(&cfg, &mut memory, &p, 1.3 * q0, 0.05);
+        assert_eq!(quantum(&memory), Some(1.1 * q0));
     }
 
     #[test]
