@@ -197,9 +197,13 @@ fn a_stalled_modeller_makes_the_servo_hold_then_stop() {
     let fault_t = events.iter().find(|e| e["event"] == "fault").unwrap()["t"].as_f64().unwrap();
     assert!(events.iter().filter(|e| e["event"] == "push_started").all(|e| e["t"].as_f64().unwrap() < stall.at), "a push started during the stall: {events:?}");
     assert!(fault_t > stall.at + 1.0 && fault_t < stall.at + 1.5, "the stall is found 1 s after it begins: {fault_t}");
+    // The controlled stop retracts only as far as loading needs: to the part's park position
+    // (issue 13, lever 1), where the next part's approach starts, not back to the far home.
     let trace = s.host().oracle_trace(id).unwrap();
-    let (first, last) = (trace[0], trace[trace.len() - 1]);
-    assert!((last.slide_position - first.slide_position).abs() < 1e-3, "retracted to where it began");
+    let last = trace[trace.len() - 1];
+    let (station, part) = (load_station("thesis-prototype").unwrap(), load_part("thesis-part-1").unwrap());
+    let park = CycleConfig::new(&station, &part).park_position(&ringcenter_sim::SimParams::new(&station, &part).info());
+    assert!((last.slide_position - park).abs() < 1e-3, "retracted to the park position {park} m: {} m", last.slide_position);
     assert_eq!(s.get("/api/status").1["phase"], "idle");
 }
 
