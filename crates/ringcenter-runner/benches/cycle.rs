@@ -97,7 +97,7 @@ fn main() {
         let config = CycleConfig::new(&station, &part);
         (part, config)
     });
-    let spec = BatchSpec { station: station.clone(), parts: parts.collect(), cycles, seed: SEED, offset_min: 1e-3, offset_max: 20e-3 };
+    let spec = BatchSpec { station: station.clone(), parts: parts.collect(), cycles, seed: SEED, offset_min: 1e-3, offset_max: 20e-3, start_parked: false };
     let t0 = Instant::now();
     run_batch(&spec, &|| {}).unwrap();
     let wall = t0.elapsed().as_secs_f64();

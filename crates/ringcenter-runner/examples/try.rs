@@ -1,6 +1,6 @@
 //! One cycle push by push with the truth: `try PART OFFSET_MM SEED [DIR]`, or `try PART kN
 //! [BATCH_SEED]` for cycle N of `ringcenter batch --seed BATCH_SEED` (default 1000; VERBOSE=1
-//! adds the plan, the push outcome and the adaptation events); `try sweep-SEED` runs the
+//! adds the plan, the push outcome and the adaptation events; PARKED=1 starts the slide parked); `try sweep-SEED` runs the
 //! design-range sweep's cycle SEED.
 use ringcenter_presets::*;
 use ringcenter_runner::run::*;
@@ -18,10 +18,12 @@ fn main() {
             let batch_seed = args.get(3).map(|s| s.parse().unwrap()).unwrap_or(1000);
             let s = ringcenter_runner::batch::cycle_seed(batch_seed, &part.name, k.parse().unwrap());
             let (o, d) = random_offset(s, 1e-3, 20e-3);
-            (o * 1e3, s, d)
+            // Metres as the batch draws them (a round trip through mm changes the last bit, and
+            // a long cycle diverges from it).
+            (o, s, d)
         }
         None => (
-            args.get(2).map(|s| s.parse().unwrap()).unwrap_or(5.0),
+            args.get(2).map(|s| s.parse::<f64>().unwrap()).unwrap_or(5.0) * 1e-3,
             args.get(3).map(|s| s.parse().unwrap()).unwrap_or(1),
             args.get(4).map(|s| s.parse().unwrap()).unwrap_or(0.7),
         ),
@@ -32,7 +34,9 @@ fn main() {
     let spec = match sweep_seed {
         Some(s) => ringcenter_runner::sweep::spec(&station, s),
         None => {
-            RunSpec { station, part, true_part: None, config, seed, offset: off * 1e-3, direction: dir, pacing: Default::default(), injections: Vec::new() }
+            // PARKED=1: the slide starts at the part's park position, as `batch --start-parked`.
+            let station = if std::env::var("PARKED").is_ok() { parked(&station, &part, &config) } else { station };
+            RunSpec { station, part, true_part: None, config, seed, offset: off, direction: dir, pacing: Default::default(), injections: Vec::new() }
         }
     };
     println!("{}", spec.part.description);

@@ -84,11 +84,31 @@ pub fn random_offset(seed: u64, min: f64, max: f64) -> (f64, f64) {
     (min + (max - min) * rng.gen::<f64>(), rng.gen::<f64>() * std::f64::consts::TAU - std::f64::consts::PI)
 }
 
+/// The station with its slide at rest, at start-up, where a cycle of `part` parks it
+/// (`CycleConfig::park_position`): the twin starts as the station does between parts of a
+/// production run, instead of at the far home it rests at after switching on.
+pub fn parked(station: &StationPreset, part: &PartPreset, config: &CycleConfig) -> StationPreset {
+    let info = ringcenter_sim::SimParams::new(station, part).info();
+    let mut s = station.clone();
+    s.slide.home_position_mm = config.park_position(&info) * 1e3;
+    s
+}
+
 pub fn run_cycle(spec: &RunSpec) -> Result<RunOutcome, String> {
+    run_cycle_tapped(spec, |_| {})
+}
+
+/// `run_cycle`, with `tap` seeing the twin after every tick (tests read its oracle there: the
+/// commanded motion of a clean run, say).
+pub fn run_cycle_tapped(spec: &RunSpec, mut tap: impl FnMut(&FaultInjector<SimStation>)) -> Result<RunOutcome, String> {
     let (mut sim, mut cycle) = place(spec)?;
     let mut truth = Truth::new(spec, &sim);
     let wall = std::time::Instant::now();
-    let run = run_virtual(&mut sim, &mut cycle, spec.pacing, |s, events| truth.observe(s, events), |_| {}).map_err(|e| e.to_string())?;
+    let observer = |s: &FaultInjector<SimStation>, events: &[ringcenter_station::Timed]| {
+        truth.observe(s, events);
+        tap(s);
+    };
+    let run = run_virtual(&mut sim, &mut cycle, spec.pacing, observer, |_| {}).map_err(|e| e.to_string())?;
     truth.outcome(spec, sim, &cycle, run.result, run.stats, wall.elapsed().as_secs_f64())
 }
 
