@@ -373,7 +373,14 @@ fn the_stream_and_the_snapshot_carry_the_learnt_form_after_the_first_full_turn()
 
     // Learnt from the first valid model over a full turn: the form comes with or after it.
     let models: Vec<&Value> = events.iter().filter(|e| e["event"] == "model").collect();
-    let teacher = models.iter().find(|m| m["valid"] == true && m["span_deg"].as_f64().unwrap() >= 360.0 - 1e-6).expect("a full-turn model");
+    // A model covers its span plus one sample spacing (`Estimate::covered`: span n / (n - 1));
+    // a light part may push on the very model that completes the turn (issue 13, lever 2), whose
+    // span is then a step short of 360 deg.
+    let covered = |m: &Value| {
+        let n = m["points"].as_f64().unwrap();
+        m["span_deg"].as_f64().unwrap() * n / (n - 1.0)
+    };
+    let teacher = models.iter().find(|m| m["valid"] == true && covered(m) >= 360.0 - 1e-6).expect("a full-turn model");
     assert!(first["t"].as_f64().unwrap() >= teacher["t"].as_f64().unwrap(), "the form at {} before the model that taught it at {}", first["t"], teacher["t"]);
     let bins_of = |form: &Value| -> Vec<(f64, f64)> {
         form["bins"].as_array().unwrap().iter().map(|b| (b["angle_deg"].as_f64().unwrap(), b["form_um"].as_f64().unwrap())).collect()

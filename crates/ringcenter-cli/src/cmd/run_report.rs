@@ -242,9 +242,17 @@ fn last_revolution(page: Page, spec: &RunSpec, out: &RunOutcome) -> Page {
         return page.text("The cycle made no model.");
     };
     let samples = last_window(out, model_t);
-    // The cycle's later models are fitted to samples with the learnt form subtracted (every
-    // window after the first push, once the first revolution taught the map).
-    let with_form = spec.config.learn_form && out.result.pushes > 0 && out.form.complete();
+    // A window subtracts the learnt form if the map was complete when it began
+    // (`Cycle::start_window`, at the end of a push): the cycle's first valid full-turn model
+    // completes it. A light part may push before any window has covered a turn (issue 13,
+    // lever 2), so the last window can be the one that teaches the map and is then fitted to the
+    // samples as measured.
+    let window_start = out.log.events.iter().rev().find_map(|e| matches!(e.event, Event::PushDone(_)).then_some(e.t));
+    let taught_at = out.log.events.iter().find_map(|e| match &e.event {
+        Event::Model { estimate, valid: true, .. } if estimate.covered() + 1e-9 >= TAU => Some(e.t),
+        _ => None,
+    });
+    let with_form = spec.config.learn_form && out.form.complete() && matches!((taught_at, window_start), (Some(a), Some(b)) if a <= b);
     let rt = spec.config.roller_radius;
     let model_at = |theta: f64| -> f64 {
         let circle = Cycle::reading_of(rt, &m, theta);
@@ -288,7 +296,7 @@ fn last_revolution(page: Page, spec: &RunSpec, out: &RunOutcome) -> Page {
         if with_form {
             "with the part's form, learnt from the first revolution, subtracted"
         } else {
-            "as measured (no form learnt yet: this is the first window)"
+            "as measured (no form learnt when this window began)"
         },
         m.residual_rms * 1e6,
     );
