@@ -293,11 +293,7 @@ fn last_revolution(page: Page, spec: &RunSpec, out: &RunOutcome) -> Page {
         m.offset * 1e6,
         m.direction.to_degrees(),
         m.radius * 1e3,
-        if with_form {
-            "with the part's form, learnt from the first revolution, subtracted"
-        } else {
-            "as measured (no form learnt when this window began)"
-        },
+        if with_form { "with the part's form, learnt from the first revolution, subtracted" } else { "as measured (no form learnt when this window began)" },
         m.residual_rms * 1e6,
     );
     let r_plot = Plot::new("Probe radius and the model", "angle of the turn, table frame (°)", "r − R (µm)")
