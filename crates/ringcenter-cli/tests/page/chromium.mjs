@@ -3,31 +3,17 @@
 //
 //   RINGCENTER_BIN=target/release/ringcenter SCREENSHOTS=target/page-screenshots/chromium node chromium.mjs
 import { chromium } from "playwright-core";
-import { walk, STEP } from "./scenario.mjs";
+import { walk, driven } from "./scenario.mjs";
 
 const CHROMIUM = process.env.CHROMIUM || "/usr/bin/chromium";
 
 async function open(sink) {
   const browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage"] });
   const page = await browser.newPage({ viewport: { width: 1920, height: 1080 } });
-  page.setDefaultTimeout(STEP);
-  page.on("pageerror", (e) => sink.pageError(e.message));
-  page.on("console", (m) => {
-    if (m.type() === "error") sink.console(m.text());
-  });
   return {
     name: "chromium " + browser.version(),
     close: () => browser.close(),
-    page: {
-      goto: (url) => page.goto(url),
-      reload: () => page.reload(),
-      evaluate: (fn, arg) => page.evaluate(fn, arg),
-      click: (s) => page.locator(s).click(),
-      fill: (s, text) => page.locator(s).fill(text),
-      select: (s, value) => page.locator(s).selectOption(value),
-      press: (key) => page.keyboard.press(key),
-      screenshot: (path) => page.screenshot({ path }),
-    },
+    page: driven(page, sink, (s, value) => page.locator(s).selectOption(value)),
   };
 }
 

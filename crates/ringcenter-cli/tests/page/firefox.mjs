@@ -4,7 +4,7 @@
 //
 //   RINGCENTER_BIN=target/release/ringcenter SCREENSHOTS=target/page-screenshots/firefox node firefox.mjs
 import puppeteer from "puppeteer-core";
-import { walk, STEP } from "./scenario.mjs";
+import { walk, driven, STEP } from "./scenario.mjs";
 
 const FIREFOX = process.env.FIREFOX || "/usr/bin/firefox-esr";
 
@@ -18,27 +18,13 @@ async function open(sink) {
     timeout: STEP,
   });
   const page = await browser.newPage();
-  page.setDefaultTimeout(STEP);
-  page.on("pageerror", (e) => sink.pageError(e.message));
-  page.on("console", (m) => {
-    if (m.type() === "error") sink.console(m.text());
-  });
   return {
     name: await browser.version(),
     close: () => browser.close(),
-    page: {
-      goto: (url) => page.goto(url),
-      reload: () => page.reload(),
-      evaluate: (fn, arg) => page.evaluate(fn, arg),
-      click: (s) => page.locator(s).click(),
-      fill: (s, text) => page.locator(s).fill(text),
-      select: async (s, value) => {
-        const chosen = await page.select(s, value);
-        if (!chosen.includes(value)) throw new Error(`${s} has no option ${value}`);
-      },
-      press: (key) => page.keyboard.press(key),
-      screenshot: (path) => page.screenshot({ path }),
-    },
+    page: driven(page, sink, async (s, value) => {
+      const chosen = await page.select(s, value);
+      if (!chosen.includes(value)) throw new Error(`${s} has no option ${value}`);
+    }),
   };
 }
 

@@ -57,6 +57,27 @@ async function get(url) {
   return { status: res.status, body: await res.text() };
 }
 
+/// The walk's page for a Playwright or Puppeteer `page` (both have these calls alike): its
+/// console errors routed to `sink.console(text)`, its uncaught exceptions to
+/// `sink.pageError(message)`; `select` is the one call the two spell differently.
+export function driven(page, sink, select) {
+  page.setDefaultTimeout(STEP);
+  page.on("pageerror", (e) => sink.pageError(e.message));
+  page.on("console", (m) => {
+    if (m.type() === "error") sink.console(m.text());
+  });
+  return {
+    goto: (url) => page.goto(url),
+    reload: () => page.reload(),
+    evaluate: (fn, arg) => page.evaluate(fn, arg),
+    click: (s) => page.locator(s).click(),
+    fill: (s, text) => page.locator(s).fill(text),
+    select,
+    press: (key) => page.keyboard.press(key),
+    screenshot: (path) => page.screenshot({ path }),
+  };
+}
+
 /// The walk, in the browser that `open` launches. `open(sink)` resolves with
 /// `{ name, page, close }`, having routed the page's console errors to `sink.console(text)` and
 /// its uncaught exceptions to `sink.pageError(message)`; `page` has

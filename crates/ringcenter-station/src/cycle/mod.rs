@@ -606,12 +606,8 @@ impl Cycle {
                         _ => trapezoid,
                     };
                     // What the friction estimate's model of this push will follow.
-                    self.plans.send(ToPlan::MoveStarted);
-                    if let Command::SlideStream { velocities } = &cmd {
-                        for v in velocities {
-                            self.plans.send(ToPlan::Stream(-v));
-                        }
-                    }
+                    let played: &[f64] = if let Command::SlideStream { velocities } = &cmd { velocities } else { &[] };
+                    self.plans.move_started(played.iter().map(|v| -v));
                     if self.command(t, station, cmd) {
                         self.enter(t, Phase::ControlledMove);
                     }

@@ -26,11 +26,12 @@ use ringcenter_hal::StationInfo;
 /// Messages from the servo, in order.
 #[derive(Debug, Clone, Copy)]
 pub(super) enum ToPlan {
-    /// A controlled move begins: its stream as played follows (none: the trapezoid).
-    MoveStarted,
-    /// One value of the controlled move's stream as played (slide speed toward the part,
-    /// m/s), for the friction job about that push.
-    Stream(f64),
+    /// A controlled move began; its stream as played (slide speed toward the part, m/s; none:
+    /// the trapezoid) is the next `samples` values of the stream ring, for the friction job
+    /// about that push.
+    MoveStarted {
+        samples: usize,
+    },
     Friction(FrictionJob),
     Push(PushJob),
 }
@@ -89,8 +90,10 @@ pub(super) enum FromPlan {
 /// Samples of room beyond the planned stream's in the buffer the servo writes it into.
 const STREAM_SLACK: usize = 64;
 
-/// Room for a controlled move's stream (about 20 s at 1 kHz) and the jobs around it.
-pub(super) const TO_PLAN_CAPACITY: usize = 1 << 15;
+/// Room for jobs (a cycle has at most a push's plan, its friction estimate and its move's start
+/// in flight), for a controlled move's stream (about 30 s at 1 kHz), and for answers.
+pub(super) const TO_PLAN_CAPACITY: usize = 64;
+pub(super) const STREAM_CAPACITY: usize = 1 << 15;
 pub(super) const FROM_PLAN_CAPACITY: usize = 64;
 
 /// The friction estimate's settings, from the cycle's configuration.
@@ -116,6 +119,7 @@ pub struct PushPlanner {
     /// The stream of the last controlled move, which the next friction job is about.
     stream: Vec<f64>,
     input: rtrb::Consumer<ToPlan>,
+    streamed: rtrb::Consumer<f64>,
     output: rtrb::Producer<FromPlan>,
     lost_answers: u64,
 }
@@ -126,12 +130,10 @@ impl PushPlanner {
         let mut jobs = 0;
         while let Ok(msg) = self.input.pop() {
             let answer = match msg {
-                ToPlan::MoveStarted => {
+                ToPlan::MoveStarted { samples } => {
                     self.stream.clear();
-                    continue;
-                }
-                ToPlan::Stream(v) => {
-                    self.stream.push(v);
+                    // The servo wrote them before the message.
+                    self.stream.extend(std::iter::from_fn(|| self.streamed.pop().ok()).take(samples));
                     continue;
                 }
                 ToPlan::Friction(job) => FromPlan::Friction(self.learn_friction(&job)),
@@ -285,6 +287,7 @@ fn plan_with_start_velocity(planner: &Planner, job: &PushJob) -> Result<FullPlan
 /// The servo's ends of the planning rings and what it knows of the planner's progress.
 pub(super) struct PlanLink {
     pub to_plan: rtrb::Producer<ToPlan>,
+    to_stream: rtrb::Producer<f64>,
     pub from_plan: rtrb::Consumer<FromPlan>,
     /// Push jobs sent (the newest's number).
     pub requested: u64,
@@ -300,6 +303,20 @@ impl PlanLink {
         self.to_plan.push(msg).is_ok()
     }
 
+    /// A controlled move began, playing `stream` (empty: the trapezoid), m/s toward the part.
+    /// A stream longer than the ring's room is cut there (the friction estimate models less of
+    /// the push).
+    pub fn move_started(&mut self, stream: impl Iterator<Item = f64>) {
+        let mut samples = 0;
+        for v in stream {
+            if self.to_stream.push(v).is_err() {
+                break;
+            }
+            samples += 1;
+        }
+        self.send(ToPlan::MoveStarted { samples });
+    }
+
     pub fn take_sent(&mut self) -> bool {
         std::mem::take(&mut self.sent)
     }
@@ -309,6 +326,7 @@ impl PlanLink {
 /// cycle's configuration, its planner and the shaping threshold.
 pub(super) fn channel(cfg: &CycleConfig, info: &StationInfo, planner: Planner, shaping_min_velocity: f64) -> (PlanLink, PushPlanner) {
     let (to_plan, input) = rtrb::RingBuffer::new(TO_PLAN_CAPACITY);
+    let (to_stream, streamed) = rtrb::RingBuffer::new(STREAM_CAPACITY);
     let (output, from_plan) = rtrb::RingBuffer::new(FROM_PLAN_CAPACITY);
     let friction = FrictionRule {
         model: cfg.estimation_model(),
@@ -323,10 +341,11 @@ pub(super) fn channel(cfg: &CycleConfig, info: &StationInfo, planner: Planner, s
         info: info.clone(),
         friction,
         friction_sum: (0.0, 0),
-        stream: Vec::with_capacity(TO_PLAN_CAPACITY),
+        stream: Vec::with_capacity(STREAM_CAPACITY),
         input,
+        streamed,
         output,
         lost_answers: 0,
     };
-    (PlanLink { to_plan, from_plan, requested: 0, sent: false }, worker)
+    (PlanLink { to_plan, to_stream, from_plan, requested: 0, sent: false }, worker)
 }
