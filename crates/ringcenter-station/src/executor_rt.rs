@@ -505,12 +505,12 @@ fn servo_loop<S: Station>(
                 stale_since = None;
                 let ((), allocs) = alloc_count::counting(|| {
                     cycle.servo(t, &fb, station);
-                    if cycle.model_due(&fb) {
+                    let model = cycle.model_due(&fb);
+                    if model {
                         cycle.request_model(t, &fb);
-                        ends.clock.requested_ns.store(now_ns(), Ordering::Relaxed);
-                        model_thread.unpark();
                     }
-                    if cycle.plan_requested() {
+                    // A model asked for, or a planning job sent during the servo task.
+                    if cycle.plan_requested() | model {
                         ends.clock.requested_ns.store(now_ns(), Ordering::Relaxed);
                         model_thread.unpark();
                     }
