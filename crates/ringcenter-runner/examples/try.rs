@@ -90,10 +90,11 @@ fn main() {
     println!("{:?} true final {:.2} um cycle {:.2} s wall {:.3}s", out.result.fault, out.final_offset_true() * 1e6, out.result.cycle_time, out.wall_time);
     if let Some(u) = out.result.final_uncertainty_budget {
         println!(
-            "final budget (standard, um): fit {:.3} probe {:.3} form {:.3} drift {:.3} -> U {:.3}",
+            "final budget (standard, um): fit {:.3} probe {:.3} form {:.3} surface {:.3} drift {:.3} -> U {:.3}",
             u.fit * 1e6,
             u.probe * 1e6,
             u.form * 1e6,
+            u.surface * 1e6,
             u.drift * 1e6,
             u.expanded * 1e6
         );

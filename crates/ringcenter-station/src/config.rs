@@ -231,11 +231,6 @@ pub struct QuantumPush {
     pub contact_stiffness: f64,
     /// First guess of the quantum, m, until one is seen.
     pub initial: f64,
-    /// A quantum push whose move is further than this fraction of the learnt quantum from it
-    /// was no clean one-quantum breakaway (a partial slip, or a second one): its direction
-    /// teaches the aim nothing. The plateau gives the quantum to +-5 % over its range of
-    /// travel and the judged moves scatter by 3-6 %, so 0.25 is 4 to 8 of those.
-    pub clean_within: f64,
     /// A quantum push from an estimate less than this above the tolerance waits for a full
     /// revolution's model, m: the push throws the part a quantum out and costs at least two
     /// more pushes, while the half-turn model of a rough heavy part is off the truth by up to
@@ -480,7 +475,6 @@ impl CycleConfig {
                 past_breakaway: (q.travel - physics.breakaway_force / reaction.stiffness) / q.quantum,
                 contact_stiffness: reaction.stiffness,
                 initial: q.quantum,
-                clean_within: 0.25,
                 confirm_margin: 1.0e-6,
             }),
         }

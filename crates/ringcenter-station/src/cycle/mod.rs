@@ -191,6 +191,9 @@ pub struct Cycle {
     spindle_settled_at: f64,
     /// The table speed to turn at again after a push on a standing table, rad/s (0: none).
     resume_speed: f64,
+    /// The table speed before a slower second look (0: none): the look is for that one model's
+    /// window, and the table turns at this again after the push that follows.
+    before_second_look: f64,
     retract_commanded: bool,
     /// Table angle at the previous tick while waiting for the push angle.
     wait_prev_theta: f64,
@@ -282,6 +285,7 @@ impl Cycle {
             pending_gap: 0.0,
             spindle_settled_at: 0.0,
             resume_speed: 0.0,
+            before_second_look: 0.0,
             retract_commanded: false,
             wait_prev_theta: f64::NAN,
             replanned_at: f64::NAN,
@@ -797,7 +801,7 @@ impl Cycle {
                 return;
             }
             let moved = judge::moved(&push.before, &e);
-            judge::learn(&self.cfg, &mut self.memory, &push, moved, angular_error);
+            judge::learn(&self.cfg, &mut self.memory, &push, moved);
             if let Some(job) = self.pending_friction.take() {
                 if job.number == push.number {
                     self.learn_friction(t, job, moved, station);
@@ -823,8 +827,13 @@ impl Cycle {
         // false `part_slipped`).
         self.memory.last_model_without_push = (e.covered() >= FRAC_PI_2).then_some(e);
         let form_error = if self.window_corrected { self.form.residual_error() } else { std::f64::consts::SQRT_2 * e.residual_rms };
-        let inputs =
-            uncertainty::Inputs { probe_noise: self.cfg.probe_noise, probe_resolution: self.cfg.probe_resolution, form_error, half_turn: self.half_turn };
+        let inputs = uncertainty::Inputs {
+            probe_noise: self.cfg.probe_noise,
+            probe_resolution: self.cfg.probe_resolution,
+            form_error,
+            form_subtracted: self.window_corrected,
+            half_turn: self.half_turn,
+        };
         let u = uncertainty::of(&e, &inputs);
         self.last_valid = Some((e, u));
         let now = Now {
@@ -852,6 +861,9 @@ impl Cycle {
             }
             Decision::Spindle { speed, rule } => {
                 self.decided(t, rule);
+                if rule == Rule::SpindleSlowerForSecondLook && self.before_second_look == 0.0 {
+                    self.before_second_look = self.spindle_speed;
+                }
                 self.set_spindle(t, speed, e.offset, station);
             }
             Decision::Push { kind, rule } => self.plan_push(t, e, kind, rule, replan, station),
@@ -1002,7 +1014,7 @@ impl Cycle {
             if left >= least && left < least + 1.5 * step {
                 let accel = w * w / (2.0 * left);
                 if self.command(t, station, Command::SpindleSpeed { speed: 0.0, accel }) {
-                    self.resume_speed = w.abs();
+                    self.resume_speed = w.abs().max(std::mem::take(&mut self.before_second_look));
                     self.spindle_settled_at = t + w.abs() / accel;
                     self.spindle_speed = 0.0;
                     self.log.push(t, Event::SpindleSpeed { speed: 0.0 });

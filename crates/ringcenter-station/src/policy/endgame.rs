@@ -4,7 +4,7 @@
 //! from it, then one straight at it; an offset below the smallest breakaway move of a part
 //! configured without quanta is overshot on purpose.
 
-use super::{median_near, Memory, Rule};
+use super::{Memory, Rule};
 use crate::config::CycleConfig;
 use ringcenter_core::geometry::Estimate;
 
@@ -13,7 +13,12 @@ use ringcenter_core::geometry::Estimate;
 /// q^2); straight at it when the offset is a quantum to within half the tolerance, for a
 /// straight quantum lands |d - q| from the centre. (With a tenth of the quantum, as the 18.9 kg
 /// part's endgame had it when its estimates were off by 0.4 um, the 70 kg ring's 90 um quanta
-/// landed 5 um off.) The aim is corrected by the median turn of the clean quantum pushes so far.
+/// landed 5 um off.) A quantum push is made on a standing table (`CycleConfig::still_table_below`
+/// spans the fine regime), so its direction is the encoder's angle and the aim is not corrected
+/// by the turns measured on earlier pushes: that correction (their median) was model noise,
+/// about 1 deg on the rough bar, up to 5.6 deg on one oblique push, and aimed the next
+/// straight quantum past the centre: the bar's straight quanta landed 1.8-3.1 um off and 13 of
+/// 1000 cycles timed out; without it none (docs/cycle.md).
 pub fn quantum_aim(cfg: &CycleConfig, memory: &Memory, e: &Estimate) -> Option<(f64, Rule)> {
     let q = quantum(cfg, memory)?;
     if e.offset >= 2.0 * q - cfg.tolerance {
@@ -22,7 +27,7 @@ pub fn quantum_aim(cfg: &CycleConfig, memory: &Memory, e: &Estimate) -> Option<(
     let straight = (e.offset - q).abs() < STRAIGHT_WITHIN * cfg.tolerance;
     let beta = if straight { 0.0 } else { (e.offset / (2.0 * q)).clamp(-1.0, 1.0).acos() };
     let rule = if straight { Rule::PushQuantumStraight } else { Rule::PushQuantumOblique };
-    Some((beta - median_near(&memory.quantum_turns, 0.0), rule))
+    Some((beta, rule))
 }
 
 /// A quantum push goes straight at the centre from within this share of the tolerance of one

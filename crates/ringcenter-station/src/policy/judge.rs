@@ -87,13 +87,13 @@ pub fn runs_away(cfg: &CycleConfig, memory: &mut Memory, push: &Judged, e: &Esti
 
 /// What the move teaches. A quantum push that broke the part loose measures its breakaway force
 /// (pushed this slowly, the force peaks at F_s); one that moved it by something like a quantum
-/// measures the quantum (and, if clean, the steady turn of its aim); one that did not break it
+/// measures the quantum; one that did not break it
 /// loose (presliding only), one that stopped short of a quantum and one that moved it twice
 /// move the travel (`endgame::quantum_travel`). A plain push that broke the part loose and
 /// threw it further than asked by more than the tolerance shows the smallest move (learnt up,
 /// never down).
-pub fn learn(cfg: &CycleConfig, memory: &mut Memory, push: &Judged, moved: f64, angular_error: f64) {
-    if let (true, Some(q), Some(qp)) = (push.quantum, super::endgame::quantum(cfg, memory), cfg.quantum) {
+pub fn learn(cfg: &CycleConfig, memory: &mut Memory, push: &Judged, moved: f64) {
+    if let (true, Some(q)) = (push.quantum, super::endgame::quantum(cfg, memory)) {
         if moved < QUANTUM_NONE * q {
             // Presliding only: the travel fell short of the breakaway.
             if memory.breakaway_forces.is_empty() {
@@ -119,11 +119,6 @@ pub fn learn(cfg: &CycleConfig, memory: &mut Memory, push: &Judged, moved: f64, 
                 return;
             }
             insert_sorted(&mut memory.quantum_seen, moved);
-            // Judged against the direction it was aimed at, so this is the steady turn alone,
-            // whatever correction that aim already carried; only from a clean one-quantum move.
-            if (moved - q).abs() <= qp.clean_within * q {
-                insert_sorted(&mut memory.quantum_turns, angular_error);
-            }
         }
     }
     if let (false, Some(m)) = (push.quantum, memory.min_move) {
@@ -221,18 +216,17 @@ mod tests {
         let p = push(at(1.5 * q0, 0.0), true);
         // The model's guess runs short: the first sighting replaces it (the push's 30 N peak
         // is taken as the breakaway force, which scales the guess no more: it is seen).
-        learn(&cfg, &mut memory, &p, 1.1 * q0, 0.05);
+        learn(&cfg, &mut memory, &p, 1.1 * q0);
         assert_eq!(quantum(&memory), Some(1.1 * q0));
         // A shorter one stopped on the plateau's foot and asks for more travel; one within a
         // few percent joins the sightings, and from two on the quantum is the second largest.
-        learn(&cfg, &mut memory, &p, 0.8 * q0, 0.05);
+        learn(&cfg, &mut memory, &p, 0.8 * q0);
         assert_eq!((quantum(&memory), memory.quantum_travel_shift), (Some(1.1 * q0), QUANTUM_SHIFT_UP));
-        learn(&cfg, &mut memory, &p, 1.05 * q0, 0.05);
+        learn(&cfg, &mut memory, &p, 1.05 * q0);
         assert_eq!(quantum(&memory), Some(1.05 * q0));
         assert_eq!(memory.quantum_seen.len(), 2);
-        assert_eq!(memory.quantum_turns.len(), 2);
         // One move judged 20 % long (not two quanta) does not set the quantum.
-        learn(&cfg, &mut memory, &p, 1.3 * q0, 0.05);
+        learn(&cfg, &mut memory, &p, 1.3 * q0);
         assert_eq!(quantum(&memory), Some(1.1 * q0));
     }
 
@@ -243,12 +237,12 @@ mod tests {
         let q0 = crate::policy::endgame::quantum(&cfg, &memory).unwrap();
         let p = push(at(1.5 * q0, 0.0), true);
         // Presliding only: no breakaway, more travel; nothing learnt of the quantum.
-        learn(&cfg, &mut memory, &p, 0.1 * q0, 0.0);
+        learn(&cfg, &mut memory, &p, 0.1 * q0);
         assert_eq!(memory.quantum_travel_factor, QUANTUM_TRAVEL_UP);
         assert!(memory.quantum_seen.is_empty());
         // Broken loose: the peak force is the breakaway, and the travel follows it.
         let q = crate::policy::endgame::quantum(&cfg, &memory).unwrap();
-        learn(&cfg, &mut memory, &p, 0.5 * q, 0.0);
+        learn(&cfg, &mut memory, &p, 0.5 * q);
         assert_eq!(memory.breakaway_forces, vec![30.0]);
         assert_eq!(memory.quantum_travel_shift, QUANTUM_SHIFT_UP);
         let travel = crate::policy::endgame::quantum_travel(&cfg, &memory);
@@ -256,7 +250,7 @@ mod tests {
         let q = crate::policy::endgame::quantum(&cfg, &memory).unwrap();
         assert!((travel - (30.0 / qp.contact_stiffness + (qp.past_breakaway + QUANTUM_SHIFT_UP) * q)).abs() < 1e-15);
         // Two quanta: less travel.
-        learn(&cfg, &mut memory, &p, 2.0 * q, 0.0);
+        learn(&cfg, &mut memory, &p, 2.0 * q);
         assert!((memory.quantum_travel_shift - (QUANTUM_SHIFT_UP - QUANTUM_SHIFT_DOWN)).abs() < 1e-12);
         assert!(memory.quantum_seen.is_empty());
     }

@@ -60,6 +60,9 @@ pub enum Rule {
     WaitPreciseModelBeforeQuantum,
     /// [`when`]: the table is still changing speed; pushes are planned against a steady speed.
     WaitSpindleSettling,
+    /// [`when`]: a heavy part's second look at a model straddling the limit is taken at a
+    /// third of the top speed: new angles between the first turn's, three times as many.
+    SpindleSlowerForSecondLook,
     /// [`when`]: turn as fast as the new offset allows (centrifugal limit, follower's reach).
     SpindleFasterAsOffsetFalls,
     /// [`endgame`]: the energy-balance push toward the axis (thesis eq. 5.18-5.25).
@@ -102,6 +105,7 @@ impl Rule {
             Rule::WaitFirstTurnLearnsForm => "wait_first_turn_learns_form",
             Rule::WaitPreciseModelBeforeQuantum => "wait_precise_model_before_quantum",
             Rule::WaitSpindleSettling => "wait_spindle_settling",
+            Rule::SpindleSlowerForSecondLook => "spindle_slower_for_second_look",
             Rule::SpindleFasterAsOffsetFalls => "spindle_faster_as_offset_falls",
             Rule::PushTowardCentre => "push_toward_centre",
             Rule::PushDetourBelowSmallestMove => "push_detour_below_smallest_move",
@@ -141,10 +145,6 @@ pub struct Memory {
     /// The peak forces of quantum pushes that broke the part loose, N, sorted: its breakaway
     /// force as measured.
     pub breakaway_forces: Vec<f64>,
-    /// The clean quantum pushes' angular errors, rad, sorted: the breakaway comes later or
-    /// sooner than the nominal friction predicts, so the table turns by a steady extra angle
-    /// before the part moves; the next quantum push is aimed back by their median.
-    pub quantum_turns: Vec<f64>,
     /// Consecutive pushes that threw the part more than `runaway_growth` past the centre, and
     /// that left it more than that further off than they found it.
     pub thrown_across: usize,
@@ -163,7 +163,6 @@ impl Memory {
             quantum_travel_factor: 1.0,
             quantum_travel_shift: 0.0,
             breakaway_forces: Vec::with_capacity(cfg.max_pushes),
-            quantum_turns: Vec::with_capacity(cfg.max_pushes),
             thrown_across: 0,
             grown: 0,
             last_model_without_push: None,
@@ -248,7 +247,12 @@ pub fn decide(now: &Now, memory: &Memory) -> Decision {
     match verdict::verdict(cfg, e, &now.uncertainty) {
         verdict::Verdict::Centred(rule) => return Decision::Centred(rule),
         verdict::Verdict::NotDecidable(rule) => return Decision::NotDecidable(rule),
-        verdict::Verdict::Wait(rule) => return Decision::Wait(rule),
+        verdict::Verdict::Wait(rule) => {
+            return match when::second_look_speed(now).filter(|_| rule == Rule::WaitSecondRevolutionAmbiguous) {
+                Some(speed) => Decision::Spindle { speed, rule: Rule::SpindleSlowerForSecondLook },
+                None => Decision::Wait(rule),
+            };
+        }
         verdict::Verdict::Outside => {}
     }
     if let Some(rule) = when::wait_for_arc(cfg, memory, e, now.window_corrected) {
@@ -283,24 +287,6 @@ pub fn decide(now: &Now, memory: &Memory) -> Decision {
 pub(crate) fn insert_sorted(v: &mut Vec<f64>, x: f64) {
     let i = v.partition_point(|&y| y < x);
     v.insert(i, x);
-}
-
-/// The median of the sorted `v`; of an even count, whichever middle value is nearer `prior`
-/// (so a single sighting against the first guess does not move it alone); `prior` if empty.
-pub(crate) fn median_near(v: &[f64], prior: f64) -> f64 {
-    let n = v.len();
-    if n == 0 {
-        return prior;
-    }
-    if n % 2 == 1 {
-        return v[n / 2];
-    }
-    let (a, b) = (v[n / 2 - 1], v[n / 2]);
-    if (a - prior).abs() <= (b - prior).abs() {
-        a
-    } else {
-        b
-    }
 }
 
 #[cfg(test)]
@@ -341,6 +327,7 @@ pub(crate) mod tests {
             Rule::WaitFirstTurnLearnsForm,
             Rule::WaitPreciseModelBeforeQuantum,
             Rule::WaitSpindleSettling,
+            Rule::SpindleSlowerForSecondLook,
             Rule::SpindleFasterAsOffsetFalls,
             Rule::PushTowardCentre,
             Rule::PushDetourBelowSmallestMove,
@@ -359,13 +346,5 @@ pub(crate) mod tests {
         names.dedup();
         assert_eq!(names.len(), all.len());
         assert_eq!(serde_json::to_string(&Rule::PushQuantumOblique).unwrap(), "\"push_quantum_oblique\"");
-    }
-
-    #[test]
-    fn median_near_prefers_the_prior_side_of_an_even_count() {
-        assert_eq!(median_near(&[], 3.0), 3.0);
-        assert_eq!(median_near(&[1.0, 2.0, 9.0], 0.0), 2.0);
-        assert_eq!(median_near(&[1.0, 5.0], 4.0), 5.0);
-        assert_eq!(median_near(&[1.0, 5.0], 2.0), 1.0);
     }
 }

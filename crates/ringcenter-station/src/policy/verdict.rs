@@ -5,6 +5,13 @@
 //! `not_ok` (a fault, a timeout, a part that cannot be centred) and `not_decidable` (the
 //! station cannot resolve the tolerance on this part: its uncertainty is too large a share of
 //! it, so the cycle says so instead of passing a part or pushing until it times out).
+//!
+//! The guard band is [`GUARD`] combined standard uncertainties (JCGM 106:2012, guarded
+//! acceptance), wider than the stated U (k = 2): at the acceptance limit U lets a part outside
+//! through with a specific risk of 2.3 % (a normal error), 3 u with 0.13 %. The station's
+//! charge is no false "centred" in 10,000 cycles, and the rough validation bar, whose final
+//! error is 0.28 um an axis, accepted near the limit often enough at k = 2 to pass one part in
+//! 1000 outside (2.67 um true for 1.82 + U 0.63 um stated, docs/cycle.md).
 
 use super::uncertainty::Uncertainty;
 use super::Rule;
@@ -45,6 +52,10 @@ pub enum Verdict {
     Outside,
 }
 
+/// Combined standard uncertainties between the estimated offset and the tolerance for a
+/// "centred" (the acceptance limit; U, k = 2, is what the cycle states).
+pub const GUARD: f64 = 3.0;
+
 /// The verdict on model `e` with the budget `u` of its centre.
 pub fn verdict(cfg: &CycleConfig, e: &Estimate, u: &Uncertainty) -> Verdict {
     let (tol, big_u) = (cfg.tolerance, u.expanded);
@@ -57,10 +68,21 @@ pub fn verdict(cfg: &CycleConfig, e: &Estimate, u: &Uncertainty) -> Verdict {
         return if maybe_in { Verdict::Wait(Rule::WaitFullRevolutionToConfirm) } else { Verdict::Outside };
     }
     if maybe_in && big_u > cfg.max_uncertainty_fraction * tol {
-        // More data shrinks the fit's share; a second revolution decides it.
-        return if turns < 2.0 { Verdict::Wait(Rule::WaitSecondRevolutionUncertain) } else { Verdict::NotDecidable(Rule::NotDecidableUncertaintyTooLarge) };
+        // More data shrinks the fit's share; a second revolution decides it. The drift term is
+        // the moment's (a part still settling after its push), not the part's: if the rest
+        // would resolve the tolerance, the part is pushed or measured again, not given up on
+        // (the Rondcom ring, cycle 592 of `batch --seed 3000 --start-parked`: 3.6 um, U 1.5 um
+        // of which 0.6 um drift, ended `not_decidable`).
+        if turns < 2.0 {
+            return Verdict::Wait(Rule::WaitSecondRevolutionUncertain);
+        }
+        let of_the_part = super::uncertainty::K * (u.combined * u.combined - u.drift * u.drift).max(0.0).sqrt();
+        if of_the_part > cfg.max_uncertainty_fraction * tol {
+            return Verdict::NotDecidable(Rule::NotDecidableUncertaintyTooLarge);
+        }
+        return Verdict::Outside;
     }
-    if e.offset + big_u <= tol {
+    if e.offset + GUARD * u.combined <= tol {
         return Verdict::Centred(Rule::CentredWithinTolerance);
     }
     if maybe_in && turns < 2.0 && cfg.quantum.is_some() {
@@ -77,13 +99,15 @@ mod tests {
     use crate::policy::tests::{config, model};
 
     fn budget(expanded: f64) -> Uncertainty {
-        Uncertainty { fit: expanded / 2.0, probe: 0.0, form: 0.0, drift: 0.0, combined: expanded / 2.0, expanded }
+        Uncertainty { fit: expanded / 2.0, probe: 0.0, form: 0.0, surface: 0.0, drift: 0.0, combined: expanded / 2.0, expanded }
     }
 
     #[test]
-    fn centred_needs_the_offset_plus_its_uncertainty_inside_on_a_full_revolution() {
+    fn centred_needs_the_offset_plus_its_guard_band_inside_on_a_full_revolution() {
         let light = config(0.77);
-        assert_eq!(verdict(&light, &model(2.2e-6, 1.0), &budget(0.2e-6)), Verdict::Centred(Rule::CentredWithinTolerance));
+        assert_eq!(verdict(&light, &model(2.1e-6, 1.0), &budget(0.2e-6)), Verdict::Centred(Rule::CentredWithinTolerance));
+        // Within U (k = 2) but not within the guard band of 3 u: 2.25 + 0.3 > 2.5.
+        assert_eq!(verdict(&light, &model(2.25e-6, 1.0), &budget(0.2e-6)), Verdict::Outside);
         assert_eq!(verdict(&light, &model(2.4e-6, 1.0), &budget(0.2e-6)), Verdict::Outside);
         assert_eq!(verdict(&light, &model(1.0e-6, 0.5), &budget(0.2e-6)), Verdict::Wait(Rule::WaitFullRevolutionToConfirm));
         // Perhaps inside: 2.6 um less its 0.2 um is inside.
@@ -96,6 +120,9 @@ mod tests {
         let cfg = config(0.77);
         assert_eq!(verdict(&cfg, &model(0.5e-6, 1.0), &budget(1.5e-6)), Verdict::Wait(Rule::WaitSecondRevolutionUncertain));
         assert_eq!(verdict(&cfg, &model(0.5e-6, 2.0), &budget(1.5e-6)), Verdict::NotDecidable(Rule::NotDecidableUncertaintyTooLarge));
+        // A large U that is the part still settling (drift) is no verdict on the part: push.
+        let settling = Uncertainty { fit: 0.3e-6, drift: 0.7e-6, combined: 0.3e-6f64.hypot(0.7e-6), expanded: 2.0 * 0.3e-6f64.hypot(0.7e-6), ..budget(0.6e-6) };
+        assert_eq!(verdict(&cfg, &model(0.5e-6, 2.0), &settling), Verdict::Outside);
         // Far outside, the uncertainty does not matter yet: push.
         assert_eq!(verdict(&cfg, &model(50e-6, 2.0), &budget(1.5e-6)), Verdict::Outside);
     }

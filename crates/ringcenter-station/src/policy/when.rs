@@ -49,6 +49,20 @@ pub fn wait_for_precision(cfg: &CycleConfig, uncertainty: &Uncertainty) -> Optio
     (uncertainty.expanded > PRECISE_FOR_QUANTUM * cfg.tolerance).then_some(Rule::WaitPreciseModelBeforeQuantum)
 }
 
+/// A heavy part's second look at a model that straddles the limit turns the table this many
+/// times slower than its top speed: the acquisition's fixed rate then reads three times the
+/// points a turn, on angles between the first turn's. At the same speed it would read the same
+/// angles again, and the surface between them (the rough bar's 2 um of roughness) would stay
+/// in the centre as it was: on the bar the centre's error is 0.26-0.29 um an axis from one
+/// turn to three at 60 rpm (docs/cycle.md).
+const SECOND_LOOK_SLOWER: f64 = 3.0;
+
+/// The table speed for a second look, rad/s, if the table turns faster than that now.
+pub fn second_look_speed(now: &Now) -> Option<f64> {
+    let slow = (now.spindle_max_speed / SECOND_LOOK_SLOWER).max(now.cfg.spindle_min_speed);
+    (!now.replan && now.spindle_speed > 1.05 * slow).then_some(slow)
+}
+
 /// Fastest table speed at which the surface of a part at `offset` moves along the probe line
 /// at most `follow_reach` of the slide's top speed, rad/s: a saturated follower loses its set
 /// point, and the push timing (planned from the following velocity) with it.
@@ -60,6 +74,10 @@ pub fn follower_reach(cfg: &CycleConfig, slide_max_velocity: f64, offset: f64) -
 /// (centrifugal limit, follower's reach), never slower (a push that needs the table still
 /// stops it itself, `CycleConfig::still_table_below`).
 pub fn spindle_speed(now: &Now, offset: f64) -> Option<(f64, Rule)> {
+    // A push from here stops the table itself (after a slower second look, say).
+    if now.cfg.still_table_below.is_some_and(|b| offset < b) {
+        return None;
+    }
     let c = now.spindle.choose(offset).ok()?;
     let speed = c.speed.min(follower_reach(now.cfg, now.slide_max_velocity, offset));
     if speed <= now.spindle_speed * 1.05 {
@@ -94,5 +112,42 @@ mod tests {
         assert!(offset_beyond_radius(&model(5e-3, 1.0)).is_none());
         let far = Estimate { offset: 0.074, ..model(0.0, 1.0) };
         assert!(matches!(offset_beyond_radius(&far), Some(Fault::NoPart { .. })));
+    }
+
+    #[test]
+    fn a_heavy_part_straddling_the_limit_looks_again_three_times_slower() {
+        use crate::policy::{decide, uncertainty::Uncertainty, Decision};
+        use ringcenter_core::planning::spindle::SpindleRule;
+        let heavy = config(18.9);
+        let rpm = std::f64::consts::TAU / 60.0;
+        let spindle = SpindleRule { mu_static: 0.15, safety_factor: 2.0, min_speed: 5.0 * rpm, max_speed: 60.0 * rpm };
+        // 2.2 um with u = 0.15 um: inside at k = 2 (2.5 um), not within the 3 u guard band.
+        let u = Uncertainty { fit: 0.15e-6, probe: 0.0, form: 0.0, surface: 0.0, drift: 0.0, combined: 0.15e-6, expanded: 0.3e-6 };
+        let now = Now {
+            cfg: &heavy,
+            model: model(2.2e-6, 1.0),
+            uncertainty: u,
+            window_corrected: true,
+            replan: false,
+            spindle_speed: 60.0 * rpm,
+            spindle_settled: true,
+            spindle_max_speed: 60.0 * rpm,
+            slide_max_velocity: 0.12,
+            spindle: &spindle,
+        };
+        let memory = Memory::new(&heavy);
+        match decide(&now, &memory) {
+            Decision::Spindle { speed, rule } => {
+                assert_eq!(rule, Rule::SpindleSlowerForSecondLook);
+                assert!((speed - 20.0 * rpm).abs() < 1e-12);
+            }
+            other => panic!("{other:?}"),
+        }
+        // At the slower speed it waits for the second turn; after it, the part is pushed, and
+        // the table is not sped up first (the push stops it).
+        let slow = Now { spindle_speed: 20.0 * rpm, ..now };
+        assert_eq!(decide(&slow, &memory), Decision::Wait(Rule::WaitSecondRevolutionAmbiguous));
+        let second = Now { model: model(2.2e-6, 2.0), ..slow };
+        assert!(matches!(decide(&second, &memory), Decision::Push { .. }), "{:?}", decide(&second, &memory));
     }
 }
