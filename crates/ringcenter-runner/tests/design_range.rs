@@ -121,3 +121,45 @@ fn the_batch_with_the_false_accepts_found_none() {
         assert!(common::ok(&out, &config), "cycle {k}: {} ({})", out.result.verdict.name(), out.result.decided_by);
     }
 }
+
+/// Cycles of the rough validation bar and the Rondcom ring that once ended wrong, each by its
+/// batch seed, cycle and start: the bar's false accepts (batch 1000 cycle 197 from home, 2.67
+/// um true for 1.82 um estimated; cycle 331 parked, 2.55 um), its timeouts (batch 1000 cycle
+/// 368 parked; batch 3000 parked cycles 57 and 71: straight quanta aimed back by the median
+/// of earlier turns and landing 1.8-3.1 um off) and the Rondcom ring's `not_decidable` (batch
+/// 3000 cycle 592 parked: 3.6 um with 0.6 um of its U drift).
+#[test]
+fn rough_and_settling_cycles_that_failed_on_the_way_end_truly_centred() {
+    let station = common::station();
+    let cases = [
+        ("validation-bar-167", 1000, 197, false),
+        ("validation-bar-167", 1000, 331, true),
+        ("validation-bar-167", 1000, 368, true),
+        ("validation-bar-167", 3000, 57, true),
+        ("validation-bar-167", 3000, 71, true),
+        ("rondcom-ring-123.88", 3000, 592, true),
+    ];
+    let outs: Vec<_> = {
+        use rayon::prelude::*;
+        cases
+            .par_iter()
+            .map(|&(name, batch, k, parked)| {
+                let part = common::part(name);
+                let config = common::config(&part);
+                let start = if parked { ringcenter_runner::run::parked(&station, &part, &config) } else { station.clone() };
+                let seed = ringcenter_runner::batch::cycle_seed(batch, &part.name, k);
+                (name, batch, k, parked, common::run_seed(&start, &part, &part, &config, seed), config)
+            })
+            .collect()
+    };
+    for (name, batch, k, parked, out, config) in outs {
+        assert!(
+            common::ok(&out, &config),
+            "{name} cycle {k} of batch {batch}{}: {} ({}), true final {:.2} um",
+            if parked { " parked" } else { "" },
+            out.result.verdict.name(),
+            out.result.decided_by,
+            out.final_offset_true() * 1e6
+        );
+    }
+}

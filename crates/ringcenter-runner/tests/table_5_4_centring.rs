@@ -26,8 +26,8 @@ fn light_parts_every_cycle_centred_within_the_thesis_time() {
 }
 
 /// The same gate on the 18.9 kg part 4. Its final estimate is off the truth by up to ~0.7 um
-/// (rough surface, 6 um form), so the centred decision keeps a 0.5 um guard band (ISO 14253-1:
-/// `CycleConfig::measurement_uncertainty`); without it 2 of its first 8 cycles ended just
+/// (rough surface, 6 um form), so the centred decision keeps a guard band (ISO 14253-1, JCGM 106:
+/// `policy::verdict`, 2.5 combined standard uncertainties of the final model); without one 2 of its first 8 cycles ended just
 /// outside. 16 cycles, not 8: part 4's cycle times have a long tail (the quantum endgame), and
 /// the median of 8 swings by several seconds (seed 11 with shaping: 33.5 s over 8 cycles, 21.2 s
 /// over 16, 25.1 s over 50; without shaping 26.7, 25.5, 26.7 s).

@@ -263,8 +263,8 @@ pub enum Event {
     SpindleSpeed {
         speed: f64,
     },
-    /// The verdict is ok: the offset plus its expanded uncertainty (k = 2), m, is inside the
-    /// tolerance.
+    /// The verdict is ok: the offset plus its guard band (`policy::verdict::GUARD` combined
+    /// standard uncertainties) is inside the tolerance; `uncertainty` is the expanded U (k = 2), m.
     Centred {
         offset: f64,
         direction: f64,

@@ -112,7 +112,7 @@ fn part_section(page: Page, p: &PartBatch, tolerance: f64) -> Page {
     let mut page = page.figures(vec![
         Figure::new(
             verdict_chart(p),
-            "The cycles' verdicts (ISO 14253-1): ok, the offset plus its expanded uncertainty inside the tolerance; not ok, not centred or a \
+            "The cycles' verdicts (ISO 14253-1): ok, the offset plus its guard band (2.5 combined standard uncertainties) inside the tolerance; not ok, not centred or a \
              fault; not decidable, the uncertainty too large for the tolerance. A false accept is an ok whose true offset is outside.",
         ),
         Figure::new(time_plot.to_svg(), "Simulated time from the start to the verdict (or the fault), every cycle."),

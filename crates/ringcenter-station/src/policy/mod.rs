@@ -30,7 +30,7 @@ use serde::Serialize;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Rule {
-    /// [`verdict`]: the offset plus its expanded uncertainty is inside the tolerance on a
+    /// [`verdict`]: the offset plus its guard band (2.5 u) is inside the tolerance on a
     /// model of a full revolution or more.
     CentredWithinTolerance,
     /// [`verdict`]: inside the tolerance on a partial turn; the verdict waits for the full

@@ -8,10 +8,12 @@
 //!
 //! The guard band is [`GUARD`] combined standard uncertainties (JCGM 106:2012, guarded
 //! acceptance), wider than the stated U (k = 2): at the acceptance limit U lets a part outside
-//! through with a specific risk of 2.3 % (a normal error), 3 u with 0.13 %. The station's
-//! charge is no false "centred" in 10,000 cycles, and the rough validation bar, whose final
-//! error is 0.28 um an axis, accepted near the limit often enough at k = 2 to pass one part in
-//! 1000 outside (2.67 um true for 1.82 + U 0.63 um stated, docs/cycle.md).
+//! through with a specific risk of 2.3 % (a normal error), 2.5 u with 0.6 %. The station's
+//! charge is no false "centred" in 10,000 cycles; the rough validation bar, whose final error
+//! is 0.28 um an axis, passed one part in 1000 outside at k = 2 (2.67 um true for 1.82 + U 0.63
+//! um stated, docs/cycle.md). 2.5 and not 3: at 3 u two light parts of the design-range sweep
+//! with 9 um of form no longer pass (296 -> 294 of 300), at 2.5 u none is lost, and the bar's
+//! largest true offset among its `ok` cycles is 2.07 um (2.34 um at k = 2).
 
 use super::uncertainty::Uncertainty;
 use super::Rule;
@@ -54,7 +56,7 @@ pub enum Verdict {
 
 /// Combined standard uncertainties between the estimated offset and the tolerance for a
 /// "centred" (the acceptance limit; U, k = 2, is what the cycle states).
-pub const GUARD: f64 = 3.0;
+pub const GUARD: f64 = 2.5;
 
 /// The verdict on model `e` with the budget `u` of its centre.
 pub fn verdict(cfg: &CycleConfig, e: &Estimate, u: &Uncertainty) -> Verdict {
@@ -106,8 +108,8 @@ mod tests {
     fn centred_needs_the_offset_plus_its_guard_band_inside_on_a_full_revolution() {
         let light = config(0.77);
         assert_eq!(verdict(&light, &model(2.1e-6, 1.0), &budget(0.2e-6)), Verdict::Centred(Rule::CentredWithinTolerance));
-        // Within U (k = 2) but not within the guard band of 3 u: 2.25 + 0.3 > 2.5.
-        assert_eq!(verdict(&light, &model(2.25e-6, 1.0), &budget(0.2e-6)), Verdict::Outside);
+        // Within U (k = 2) but not within the guard band of 2.5 u: 2.3 + 0.25 > 2.5.
+        assert_eq!(verdict(&light, &model(2.3e-6, 1.0), &budget(0.2e-6)), Verdict::Outside);
         assert_eq!(verdict(&light, &model(2.4e-6, 1.0), &budget(0.2e-6)), Verdict::Outside);
         assert_eq!(verdict(&light, &model(1.0e-6, 0.5), &budget(0.2e-6)), Verdict::Wait(Rule::WaitFullRevolutionToConfirm));
         // Perhaps inside: 2.6 um less its 0.2 um is inside.

@@ -121,7 +121,7 @@ mod tests {
         let heavy = config(18.9);
         let rpm = std::f64::consts::TAU / 60.0;
         let spindle = SpindleRule { mu_static: 0.15, safety_factor: 2.0, min_speed: 5.0 * rpm, max_speed: 60.0 * rpm };
-        // 2.2 um with u = 0.15 um: inside at k = 2 (2.5 um), not within the 3 u guard band.
+        // 2.2 um with u = 0.15 um: inside at k = 2 (2.5 um), not within the 2.5 u guard band.
         let u = Uncertainty { fit: 0.15e-6, probe: 0.0, form: 0.0, surface: 0.0, drift: 0.0, combined: 0.15e-6, expanded: 0.3e-6 };
         let now = Now {
             cfg: &heavy,
