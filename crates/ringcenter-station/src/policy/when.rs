@@ -74,7 +74,8 @@ pub fn follower_reach(cfg: &CycleConfig, slide_max_velocity: f64, offset: f64) -
 /// (centrifugal limit, follower's reach), never slower (a push that needs the table still
 /// stops it itself, `CycleConfig::still_table_below`).
 pub fn spindle_speed(now: &Now, offset: f64) -> Option<(f64, Rule)> {
-    // A push from here stops the table itself (after a slower second look, say).
+    // Below this the next push stops the table itself, and the table turns again at its speed
+    // before the stop (or before a slower second look): a speed-up now would be undone.
     if now.cfg.still_table_below.is_some_and(|b| offset < b) {
         return None;
     }
