@@ -158,6 +158,13 @@ pub struct Cycle {
     push: Option<ActivePush>,
     planned: Option<PlannedPush>,
     awaiting_judgement: Option<Judged>,
+    /// A judged quantum push whose move is learnt from the first model of half a turn or more
+    /// after it (or the model a push is decided on, if that comes first): the first models
+    /// after a push see a short arc, whose centre the form moves by micrometres. Part 4, cycle
+    /// 21 of `batch --seed 3000 --start-parked`: its first quantum was judged 39.0 um on a short
+    /// arc for a true 34.4; every true quantum after it then looked partial, the travel grew
+    /// until a double move passed for one quantum, and the cycle timed out.
+    quantum_to_learn: Option<Judged>,
     /// What the policy remembers: pushes, quanta, crossings, the slip check's reference.
     memory: Memory,
     /// The last rule logged as `Decided` (cleared when a push starts).
@@ -268,6 +275,7 @@ impl Cycle {
             push: None,
             planned: None,
             awaiting_judgement: None,
+            quantum_to_learn: None,
             memory: Memory::new(&cfg),
             last_rule: None,
             stream_buffer: Vec::new(),
@@ -801,7 +809,11 @@ impl Cycle {
                 return;
             }
             let moved = judge::moved(&push.before, &e);
-            judge::learn(&self.cfg, &mut self.memory, &push, moved);
+            if push.quantum {
+                self.quantum_to_learn = Some(push);
+            } else {
+                judge::learn(&self.cfg, &mut self.memory, &push, moved);
+            }
             if let Some(job) = self.pending_friction.take() {
                 if job.number == push.number {
                     self.learn_friction(t, job, moved, station);
@@ -836,6 +848,11 @@ impl Cycle {
         };
         let u = uncertainty::of(&e, &inputs);
         self.last_valid = Some((e, u));
+        if e.covered() >= PI {
+            if let Some(p) = self.quantum_to_learn.take() {
+                judge::learn(&self.cfg, &mut self.memory, &p, judge::moved(&p.before, &e));
+            }
+        }
         let now = Now {
             cfg: &self.cfg,
             model: e,
@@ -848,7 +865,14 @@ impl Cycle {
             slide_max_velocity: self.info.slide_max_velocity,
             spindle: &self.spindle,
         };
-        match policy::decide(&now, &self.memory) {
+        let mut decision = policy::decide(&now, &self.memory);
+        if matches!(decision, Decision::Push { .. }) {
+            if let Some(p) = self.quantum_to_learn.take() {
+                judge::learn(&self.cfg, &mut self.memory, &p, judge::moved(&p.before, &e));
+                decision = policy::decide(&now, &self.memory);
+            }
+        }
+        match decision {
             Decision::Wait(rule) => self.decided(t, rule),
             Decision::Fault { fault, rule } => self.fail_by(t, fault, rule, station),
             Decision::Centred(rule) => {
