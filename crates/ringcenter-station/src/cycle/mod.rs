@@ -849,9 +849,7 @@ impl Cycle {
         let u = uncertainty::of(&e, &inputs);
         self.last_valid = Some((e, u));
         if e.covered() >= PI {
-            if let Some(p) = self.quantum_to_learn.take() {
-                judge::learn(&self.cfg, &mut self.memory, &p, judge::moved(&p.before, &e));
-            }
+            learn_quantum(&self.cfg, &mut self.memory, &mut self.quantum_to_learn, &e);
         }
         let now = Now {
             cfg: &self.cfg,
@@ -866,11 +864,8 @@ impl Cycle {
             spindle: &self.spindle,
         };
         let mut decision = policy::decide(&now, &self.memory);
-        if matches!(decision, Decision::Push { .. }) {
-            if let Some(p) = self.quantum_to_learn.take() {
-                judge::learn(&self.cfg, &mut self.memory, &p, judge::moved(&p.before, &e));
-                decision = policy::decide(&now, &self.memory);
-            }
+        if matches!(decision, Decision::Push { .. }) && learn_quantum(&self.cfg, &mut self.memory, &mut self.quantum_to_learn, &e) {
+            decision = policy::decide(&now, &self.memory);
         }
         match decision {
             Decision::Wait(rule) => self.decided(t, rule),
@@ -1270,4 +1265,12 @@ impl Cycle {
         }
         self.comm_cursor = self.log.events.len();
     }
+}
+
+/// Learn the pending quantum push's move (`Cycle::quantum_to_learn`) from model `e`; whether
+/// there was one. A free function: the caller holds the cycle's other fields borrowed.
+fn learn_quantum(cfg: &CycleConfig, memory: &mut Memory, pending: &mut Option<Judged>, e: &Estimate) -> bool {
+    let Some(p) = pending.take() else { return false };
+    judge::learn(cfg, memory, &p, judge::moved(&p.before, e));
+    true
 }

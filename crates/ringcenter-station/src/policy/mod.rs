@@ -134,8 +134,8 @@ pub struct Memory {
     pub pushes: usize,
     /// The smallest move a breakaway makes, as learnt (see `CycleConfig::min_move`).
     pub min_move: Option<f64>,
-    /// Every quantum push's move that was one quantum, sorted: the largest is the quantum
-    /// (`endgame::quantum`).
+    /// Every quantum push's move that was one quantum, sorted: the quantum is the largest, from
+    /// two sightings on the second largest (`endgame::quantum`).
     pub quantum_seen: Vec<f64>,
     /// What the quantum pushes' moves taught their travel: a factor on it while no push has
     /// broken the part loose, and quanta added past the breakaway compression after a partial
