@@ -1,7 +1,7 @@
 //! Experiments on the cycle's settings: `exp CYCLES SEED PART...` runs the batch of `ringcenter
 //! batch` with settings overridden from the environment (FINE_V mm/min, QTRAVEL um, Q0 um,
 //! FINE_BELOW um, STILL_BELOW um, RESPONSE_GAIN, COMP=0|1, EST=0|1, NORUNAWAY=1,
-//! SETTLE s, FORM_FIRST=0|1, PARKED=1: the slide starts at the park position) and prints its table rows, for
+//! SETTLE s, FORM_FIRST=0|1, REPLAN=0|1, PARKED=1: the slide starts at the park position) and prints its table rows, for
 //! before/after figures, and the cycles that did not end truly centred; PHASES=1 adds the mean time per phase up to the verdict, and after it.
 use rayon::prelude::*;
 use ringcenter_presets::{load_part, load_station};
@@ -62,6 +62,9 @@ fn main() {
             }
             if let Some(v) = env("FORM_FIRST") {
                 c.form_turn_before_first_push = v != 0.0;
+            }
+            if let Some(v) = env("REPLAN") {
+                c.replan_while_waiting = v != 0.0;
             }
             if let Some(s) = env("SETTLE") {
                 c.settle = s;

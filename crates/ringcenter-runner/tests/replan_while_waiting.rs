@@ -1,7 +1,7 @@
 //! Re-planning during the wait for the push angle (docs/cycle.md, "Light parts' cycle time"):
 //! a light part's push is played from a model the window made while it waited (every 30 deg
 //! of turn), not from the one that first planned it; with the option off it is played from the
-//! older one; the heavy family keeps it off.
+//! older one; the heavy family re-plans too.
 mod common;
 use common::*;
 use ringcenter_station::events::{Event, Phase};
@@ -53,8 +53,21 @@ fn light_pushes_are_played_from_the_models_of_their_wait() {
     assert_eq!(off, 0, "without: {off} of {n_off} pushes from a model of their wait");
 }
 
+/// Every part re-plans its wait, the heavy family too: a push decided on the first short arc
+/// after the last push is played from a longer one. Part 4's cycles that met the part in the
+/// jump-in's pause without it (a 32 deg model 7 deg off in direction: `unplanned_contact`),
+/// batch 7000 cycle 939 parked and batch 13000 cycle 464 from home, end truly centred.
 #[test]
-fn the_heavy_family_does_not_replan() {
+fn heavy_parts_replan_too_and_their_short_arc_contacts_end_centred() {
     assert!(config(&part("thesis-part-1")).replan_while_waiting);
-    assert!(!config(&part("thesis-part-4")).replan_while_waiting);
+    assert!(config(&part("thesis-part-4")).replan_while_waiting);
+    let station = station();
+    let p = part("thesis-part-4");
+    let c = config(&p);
+    for (batch, k, parked) in [(7000, 939, true), (13000, 464, false)] {
+        let start = if parked { ringcenter_runner::run::parked(&station, &p, &c) } else { station.clone() };
+        let seed = ringcenter_runner::batch::cycle_seed(batch, &p.name, k);
+        let out = run_seed(&start, &p, &p, &c, seed);
+        assert!(ok(&out, &c), "cycle {k} of batch {batch}: {} ({}), {:?}", out.result.verdict.name(), out.result.decided_by, out.result.fault);
+    }
 }

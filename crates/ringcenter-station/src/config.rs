@@ -183,9 +183,13 @@ pub struct CycleConfig {
     pub friction_dead_band: f64,
     /// While a planned push waits for its start angle the window keeps filling: each fresher
     /// valid model may end the cycle centred or re-plan the (plain) push from the longer arc.
-    /// On for light parts (4-part 50-cycle batches, seeds 1-3: medians 0.1-2.2 s lower, 0.3-1.4
-    /// fewer pushes); off for the heavy family, where it cost part 4 3.4-6.8 s of median and up
-    /// to 2 timeouts in 50, with or without its fine pushes re-planned (docs/cycle.md).
+    /// On for every part. Light parts: 4-part 50-cycle batches, seeds 1-3, medians 0.1-2.2 s
+    /// lower, 0.3-1.4 fewer pushes. The heavy family had it off (it cost part 4 3.4-6.8 s of
+    /// median on the code of that time); on the present code it pays there too, and it is what
+    /// keeps a push decided on the first short arc after the last one from being played as
+    /// planned: part 4's 32 deg model 7 deg off in direction brought the contact into the
+    /// jump-in's pause, an `unplanned_contact` (1000 cycles, `--seed 7000 --start-parked`: 999 ok
+    /// -> 1000 ok, median 21.1 -> 20.3 s, 6.17 -> 5.85 pushes; docs/cycle.md).
     pub replan_while_waiting: bool,
     /// Table turn between those decisions, rad.
     pub replan_every: f64,
@@ -450,7 +454,7 @@ impl CycleConfig {
             friction_dead_band: 0.15,
             reaction,
             slide_loop,
-            replan_while_waiting: !heavy,
+            replan_while_waiting: true,
             replan_every: 30f64.to_radians(),
             settle: 0.2,
             collision_force: 2000.0,
@@ -567,7 +571,7 @@ mod tests {
         // The thesis's light rings slide with a slow pusher; its 18.9 kg ring and the 70 kg end
         // of the design range move by breakaway quanta, larger for the heavier part.
         let light = CycleConfig::new(&station, &part(0.77));
-        assert!(light.quantum.is_none() && light.fine_velocity.is_none() && light.replan_while_waiting && !light.form_turn_before_first_push);
+        assert!(light.quantum.is_none() && light.fine_velocity.is_none() && !light.form_turn_before_first_push);
         let heavy = CycleConfig::new(&station, &part(18.9));
         let heavier = CycleConfig::new(&station, &part(70.0));
         let (q, qq) = (heavy.quantum.unwrap(), heavier.quantum.unwrap());
@@ -577,7 +581,7 @@ mod tests {
         // The fine push lies between sticking and contact loss (about 80-250 mm/min for 18.9 kg).
         let v = heavy.fine_velocity.unwrap() * 6e4;
         assert!(v > 80.0 && v < 250.0, "{v} mm/min");
-        assert!(!heavy.replan_while_waiting && heavy.still_table_below.is_some() && light.still_table_below.is_none());
+        assert!(heavy.still_table_below.is_some() && light.still_table_below.is_none());
         assert!(heavy.form_turn_before_first_push && heavier.form_turn_before_first_push);
     }
 
