@@ -128,7 +128,9 @@ fn the_batch_with_the_false_accepts_found_none() {
 /// 368 parked; batch 3000 parked cycles 57 and 71: straight quanta aimed back by the median
 /// of earlier turns and landing 1.8-3.1 um off) and the Rondcom ring's `not_decidable` (batch
 /// 3000 cycle 592 parked: 3.6 um with 0.6 um of its U drift), and part 4's runaway quantum
-/// travel (batch 3000 cycle 21 parked: its first quantum judged on a short arc).
+/// travel (batch 3000 cycle 21 parked: its first quantum judged on a short arc), and the bar's
+/// quantum taken from one sighting judged long (batch 7000 cycle 888 parked: the true quanta
+/// then looked short, the travel grew, until the timeout).
 #[test]
 fn rough_settling_and_misjudged_cycles_that_failed_on_the_way_end_truly_centred() {
     let station = common::station();
@@ -140,6 +142,7 @@ fn rough_settling_and_misjudged_cycles_that_failed_on_the_way_end_truly_centred(
         ("validation-bar-167", 3000, 71, true),
         ("rondcom-ring-123.88", 3000, 592, true),
         ("thesis-part-4", 3000, 21, true),
+        ("validation-bar-167", 7000, 888, true),
     ];
     let outs: Vec<_> = {
         use rayon::prelude::*;

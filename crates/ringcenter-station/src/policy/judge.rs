@@ -115,11 +115,30 @@ pub fn learn(cfg: &CycleConfig, memory: &mut Memory, push: &Judged, moved: f64) 
             // more travel and measures nothing.
             let largest = memory.quantum_seen.last().copied().unwrap_or(0.0).max(q);
             if moved < QUANTUM_PARTIAL * largest {
-                memory.quantum_travel_shift += QUANTUM_SHIFT_UP;
+                // Two short moves in a row that agree, the second after more travel, are on the
+                // plateau: they are the quantum, and the sighting they fall short of was judged
+                // long (on the foot the move climbs with the travel). Without this the bar's
+                // first sighting, judged 24.1 um for a true 21.4 (`batch --seed 7000
+                // --start-parked` cycle 888), made every true quantum look short, the travel
+                // grew, and moves of 1.2-1.6 quanta were taken for quanta, until the timeout.
+                if let Some(prev) = memory.quantum_short.filter(|&p| (p - moved).abs() <= QUANTUM_AGREE * p.max(moved)) {
+                    let plateau = prev.max(moved);
+                    memory.quantum_seen.retain(|&s| s * QUANTUM_PARTIAL <= plateau);
+                    insert_sorted(&mut memory.quantum_seen, prev);
+                    insert_sorted(&mut memory.quantum_seen, moved);
+                    // The first short move's extra travel was asked for a move the plateau
+                    // already gave.
+                    memory.quantum_travel_shift -= QUANTUM_SHIFT_UP;
+                    memory.quantum_short = None;
+                } else {
+                    memory.quantum_short = Some(moved);
+                    memory.quantum_travel_shift += QUANTUM_SHIFT_UP;
+                }
                 return;
             }
             insert_sorted(&mut memory.quantum_seen, moved);
         }
+        memory.quantum_short = None;
     }
     if let (false, Some(m)) = (push.quantum, memory.min_move) {
         if push.asked < 1.5 * m && moved > push.asked + cfg.tolerance && moved > m {
@@ -137,6 +156,9 @@ pub fn learn(cfg: &CycleConfig, memory: &mut Memory, push: &Judged, moved: f64) 
 const QUANTUM_NONE: f64 = 0.3;
 const QUANTUM_PARTIAL: f64 = 0.9;
 const QUANTUM_MANY: f64 = 1.6;
+/// Two moves within this share of each other are the same move (the plateau's scatter and a
+/// half-turn model's error on the move are a few percent each).
+const QUANTUM_AGREE: f64 = 0.1;
 const QUANTUM_TRAVEL_UP: f64 = 1.3;
 const QUANTUM_SHIFT_UP: f64 = 0.2;
 const QUANTUM_SHIFT_DOWN: f64 = 0.3;
@@ -228,6 +250,33 @@ mod tests {
         // One move judged 20 % long (not two quanta) does not set the quantum.
         learn(&cfg, &mut memory, &p, 1.3 * q0);
         assert_eq!(quantum(&memory), Some(1.1 * q0));
+    }
+
+    #[test]
+    fn two_short_moves_that_agree_are_the_quantum_and_replace_a_long_sighting() {
+        let cfg = config(18.9);
+        let mut memory = Memory::new(&cfg);
+        let quantum = |m: &Memory| crate::policy::endgame::quantum(&cfg, m);
+        let q0 = quantum(&memory).unwrap();
+        let p = push(at(1.5 * q0, 0.0), true);
+        // The first sighting judged 15 % long; the true quanta then look short.
+        learn(&cfg, &mut memory, &p, 1.15 * q0);
+        learn(&cfg, &mut memory, &p, 0.97 * q0);
+        assert_eq!((memory.quantum_seen.len(), memory.quantum_travel_shift), (1, QUANTUM_SHIFT_UP));
+        // The next, after more travel, moves the same: the plateau. The long sighting goes, the
+        // two short ones are the quantum, and the travel is back where it was.
+        learn(&cfg, &mut memory, &p, 1.0 * q0);
+        assert_eq!(memory.quantum_seen, vec![0.97 * q0, 1.0 * q0]);
+        assert_eq!(quantum(&memory), Some(0.97 * q0));
+        assert!(memory.quantum_travel_shift.abs() < 1e-12);
+        // On the foot the move climbs with the travel: short moves that differ teach nothing
+        // of the quantum and each asks for more travel.
+        let mut memory = Memory::new(&cfg);
+        learn(&cfg, &mut memory, &p, 1.0 * q0);
+        learn(&cfg, &mut memory, &p, 0.5 * q0);
+        learn(&cfg, &mut memory, &p, 0.8 * q0);
+        assert_eq!(memory.quantum_seen, vec![1.0 * q0]);
+        assert!((memory.quantum_travel_shift - 2.0 * QUANTUM_SHIFT_UP).abs() < 1e-12);
     }
 
     #[test]

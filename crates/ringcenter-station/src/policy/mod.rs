@@ -142,6 +142,8 @@ pub struct Memory {
     /// move or a double one.
     pub quantum_travel_factor: f64,
     pub quantum_travel_shift: f64,
+    /// The last quantum push's move, if it stopped short of the largest seen (`judge::learn`).
+    pub quantum_short: Option<f64>,
     /// The peak forces of quantum pushes that broke the part loose, N, sorted: its breakaway
     /// force as measured.
     pub breakaway_forces: Vec<f64>,
@@ -162,6 +164,7 @@ impl Memory {
             quantum_seen: Vec::with_capacity(cfg.max_pushes),
             quantum_travel_factor: 1.0,
             quantum_travel_shift: 0.0,
+            quantum_short: None,
             breakaway_forces: Vec::with_capacity(cfg.max_pushes),
             thrown_across: 0,
             grown: 0,
