@@ -79,7 +79,15 @@ fn main() {
             Event::Phase { phase } if verbose => println!("{:6.2}   phase {:?}", e.t, phase),
             Event::SpindleSpeed { speed } if verbose => println!("{:6.2}   spindle {:.1} rpm", e.t, speed * 60.0 / std::f64::consts::TAU),
             Event::Model { estimate: m, valid, .. } if std::env::var("MODELS").is_ok() => {
-                println!("{:6.2}   model d {:.2} um dir {:.2} deg (std {:.2}) span {:.0} deg valid {}", e.t, m.offset * 1e6, m.direction.to_degrees(), m.direction_std.to_degrees(), m.span.to_degrees(), valid)
+                println!(
+                    "{:6.2}   model d {:.2} um dir {:.2} deg (std {:.2}) span {:.0} deg valid {}",
+                    e.t,
+                    m.offset * 1e6,
+                    m.direction.to_degrees(),
+                    m.direction_std.to_degrees(),
+                    m.span.to_degrees(),
+                    valid
+                )
             }
             Event::Fault(f) => println!("{:6.2} fault {:?}", e.t, f),
             Event::Centred { offset, .. } => println!("{:6.2} centred est {:.2} um", e.t, offset * 1e6),
