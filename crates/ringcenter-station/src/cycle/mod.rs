@@ -165,6 +165,10 @@ pub struct Cycle {
     /// arc for a true 34.4; every true quantum after it then looked partial, the travel grew
     /// until a double move passed for one quantum, and the cycle timed out.
     quantum_to_learn: Option<Judged>,
+    /// A judged push to the centre whose stall (`judge::count_stall`) is judged from the same
+    /// later model: on a few micrometres the first models after a push read moves of 1-2 um for
+    /// a true 0.3.
+    stall_to_judge: Option<Judged>,
     /// What the policy remembers: pushes, quanta, crossings, the slip check's reference.
     memory: Memory,
     /// The last rule logged as `Decided` (cleared when a push starts).
@@ -276,6 +280,7 @@ impl Cycle {
             planned: None,
             awaiting_judgement: None,
             quantum_to_learn: None,
+            stall_to_judge: None,
             memory: Memory::new(&cfg),
             last_rule: None,
             stream_buffer: Vec::new(),
@@ -813,6 +818,7 @@ impl Cycle {
                 self.quantum_to_learn = Some(push);
             } else {
                 judge::learn(&self.cfg, &mut self.memory, &push, moved);
+                self.stall_to_judge = Some(push);
             }
             if let Some(job) = self.pending_friction.take() {
                 if job.number == push.number {
@@ -850,6 +856,7 @@ impl Cycle {
         self.last_valid = Some((e, u));
         if e.covered() >= PI {
             learn_quantum(&self.cfg, &mut self.memory, &mut self.quantum_to_learn, &e);
+            judge_stall(&mut self.memory, &mut self.stall_to_judge, &e);
         }
         let now = Now {
             cfg: &self.cfg,
@@ -866,6 +873,9 @@ impl Cycle {
         let mut decision = policy::decide(&now, &self.memory);
         if matches!(decision, Decision::Push { .. }) && learn_quantum(&self.cfg, &mut self.memory, &mut self.quantum_to_learn, &e) {
             decision = policy::decide(&now, &self.memory);
+        }
+        if matches!(decision, Decision::Push { .. }) {
+            judge_stall(&mut self.memory, &mut self.stall_to_judge, &e);
         }
         match decision {
             Decision::Wait(rule) => self.decided(t, rule),
@@ -1264,6 +1274,14 @@ impl Cycle {
             sink(e);
         }
         self.comm_cursor = self.log.events.len();
+    }
+}
+
+/// Judge whether the pending push to the centre stalled (`Cycle::stall_to_judge`) from model
+/// `e`.
+fn judge_stall(memory: &mut Memory, pending: &mut Option<Judged>, e: &Estimate) {
+    if let Some(p) = pending.take() {
+        judge::count_stall(memory, &p, e, judge::moved(&p.before, e));
     }
 }
 

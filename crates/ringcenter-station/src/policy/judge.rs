@@ -147,6 +147,34 @@ pub fn learn(cfg: &CycleConfig, memory: &mut Memory, push: &Judged, moved: f64) 
     }
 }
 
+/// Count a push to the centre that stalled: it pressed without breaking the part loose, so
+/// the offset fell by less than a quarter and the part moved less than half of it (a
+/// model's direction on a few micrometres is good to tens of degrees, so the move alone is no
+/// measure of so small a push; the half keeps a push that threw the part across to as far
+/// off from counting).
+pub fn count_stall(memory: &mut Memory, push: &Judged, after: &Estimate, moved: f64) {
+    if push.quantum {
+        return;
+    }
+    let d = push.before.offset;
+    memory.stalled = if after.offset > 0.75 * d && moved < 0.5 * d { memory.stalled + 1 } else { 0 };
+}
+
+/// The least running offset a push to the centre from offset `d` is planned with, m. The
+/// running offset (thesis ch. 6) shortens pushes that the earlier ones showed sliding on, but by
+/// at most half the offset, so that a push still reaches the part; after a push that stalled
+/// it may not shorten at all, and every further stall in a row asks half the offset more. A
+/// running offset learnt on long pushes at low friction is far too short for the last
+/// micrometres: a 1.45 kg sweep part at mu_s 0.10 (`range_sweep` part 2079) carried -142 um
+/// into its pushes from 2.6 um, each asked half the offset, pressed 1.8 um without breaking the
+/// part loose (0.3 um moves), and the same push repeated 23 times to the timeout.
+pub fn least_running_offset(memory: &Memory, d: f64) -> f64 {
+    match memory.stalled {
+        0 => -0.5 * d,
+        n => 0.5 * (n - 1) as f64 * d,
+    }
+}
+
 /// A quantum push's move below the first share of the quantum broke nothing loose; below the
 /// second share of the largest move seen it stopped short (the plateau's foot, where the move
 /// climbs from the breakaway to the quantum over about a fifth of a quantum of travel, against
@@ -250,6 +278,30 @@ mod tests {
         // One move judged 20 % long (not two quanta) does not set the quantum.
         learn(&cfg, &mut memory, &p, 1.3 * q0);
         assert_eq!(quantum(&memory), Some(1.1 * q0));
+    }
+
+    #[test]
+    fn a_push_that_stalled_is_not_shortened_and_further_stalls_lengthen_the_next() {
+        let cfg = config(1.45);
+        let mut memory = Memory::new(&cfg);
+        let d = 2.6e-6;
+        let p = push(at(d, 0.3), false);
+        // Before any stall the running offset may shorten a push by half its offset.
+        assert_eq!(least_running_offset(&memory, d), -0.5 * d);
+        // The part stayed where it was: a stall, and the next push asks the whole offset.
+        let after = at(2.5e-6, 0.5);
+        count_stall(&mut memory, &p, &after, moved(&p.before, &after));
+        assert_eq!((memory.stalled, least_running_offset(&memory, d)), (1, 0.0));
+        count_stall(&mut memory, &p, &after, moved(&p.before, &after));
+        assert_eq!(least_running_offset(&memory, d), 0.5 * d);
+        // A push that moved the part (here across the centre, to as far off) is no stall.
+        let across = at(2.5e-6, 0.3 + std::f64::consts::PI);
+        count_stall(&mut memory, &p, &across, moved(&p.before, &across));
+        assert_eq!(memory.stalled, 0);
+        // Quantum pushes are judged by their own rules: one that stalled is not counted.
+        count_stall(&mut memory, &p, &after, moved(&p.before, &after));
+        count_stall(&mut memory, &push(at(d, 0.3), true), &after, 0.0);
+        assert_eq!(memory.stalled, 1);
     }
 
     #[test]

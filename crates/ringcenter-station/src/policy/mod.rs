@@ -142,6 +142,9 @@ pub struct Memory {
     /// move or a double one.
     pub quantum_travel_factor: f64,
     pub quantum_travel_shift: f64,
+    /// Pushes to the centre in a row that stalled (`judge::count_stall`), which lengthen the
+    /// next (`judge::least_running_offset`).
+    pub stalled: usize,
     /// The last quantum push's move, if it stopped short of the largest seen (`judge::learn`).
     pub quantum_short: Option<f64>,
     /// The peak forces of quantum pushes that broke the part loose, N, sorted: its breakaway
@@ -165,6 +168,7 @@ impl Memory {
             quantum_travel_factor: 1.0,
             quantum_travel_shift: 0.0,
             quantum_short: None,
+            stalled: 0,
             breakaway_forces: Vec::with_capacity(cfg.max_pushes),
             thrown_across: 0,
             grown: 0,
