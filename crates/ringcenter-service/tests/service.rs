@@ -343,7 +343,11 @@ fn the_stream_and_the_snapshot_carry_the_learnt_form_after_the_first_full_turn()
     let s = Served::start_full("127.0.0.1:0", None, 20.0, TestHooks::default(), Some(hook));
     let mut ws = s.ws("");
     assert_eq!(ws.next()["type"], "snapshot");
-    let id = s.post("/api/cycles", r#"{"part": "thesis-part-1", "seed": 1}"#).1["id"].as_u64().unwrap();
+    // A cycle with pushes well after its first full turn (virtual run: the full-turn model at
+    // 7.3 s, four pushes ending from 8.6 s): with the offset the seed draws the last push
+    // ended 0.35 s after it, and on a loaded machine the threaded modeller's later answer could
+    // leave no window after the form was learnt (1 run in 4 under a parallel batch).
+    let id = s.post("/api/cycles", r#"{"part": "thesis-part-1", "seed": 1, "offset_mm": 12.0, "direction_deg": 40.107}"#).1["id"].as_u64().unwrap();
     let mut events: Vec<Value> = Vec::new();
     let mut forms: Vec<Value> = Vec::new();
     // Up to the first form message, then a second client: its snapshot holds the newest form.
@@ -417,8 +421,8 @@ fn the_stream_and_the_snapshot_carry_the_learnt_form_after_the_first_full_turn()
 
     // The models say what their fit is about: as measured up to the first window that
     // starts with the form learnt (at a push's end), with the form subtracted after it.
-    let after = last["form"]["subtracted_after_s"].as_f64().expect("the windows after the first push subtract the form");
     let pushes: Vec<f64> = events.iter().filter(|e| e["event"] == "push_done").map(|e| e["t"].as_f64().unwrap()).collect();
+    let after = last["form"]["subtracted_after_s"].as_f64().expect("the windows after the first push subtract the form");
     assert!(pushes.contains(&after), "the first corrected window starts at a push's end ({after} s; pushes ended at {pushes:?})");
     assert!(after >= teacher["t"].as_f64().unwrap());
     for m in &models {
