@@ -158,17 +158,15 @@ pub struct Cycle {
     push: Option<ActivePush>,
     planned: Option<PlannedPush>,
     awaiting_judgement: Option<Judged>,
-    /// A judged quantum push whose move is learnt from the first model of half a turn or more
-    /// after it (or the model a push is decided on, if that comes first): the first models
-    /// after a push see a short arc, whose centre the form moves by micrometres. Part 4, cycle
-    /// 21 of `batch --seed 3000 --start-parked`: its first quantum was judged 39.0 um on a short
-    /// arc for a true 34.4; every true quantum after it then looked partial, the travel grew
-    /// until a double move passed for one quantum, and the cycle timed out.
-    quantum_to_learn: Option<Judged>,
-    /// A judged push to the centre whose stall (`judge::count_stall`) is judged from the same
-    /// later model: on a few micrometres the first models after a push read moves of 1-2 um for
-    /// a true 0.3.
-    stall_to_judge: Option<Judged>,
+    /// A judged push whose move is learnt from the first model of half a turn or more after it
+    /// (or the model a push is decided on, if that comes first): a quantum push's quantum, a
+    /// push to the centre's stall (`judge::count_stall`). The first models after a push see a
+    /// short arc, whose centre the form moves by micrometres. Part 4, cycle 21 of `batch --seed
+    /// 3000 --start-parked`: its first quantum was judged 39.0 um on a short arc for a true
+    /// 34.4; every true quantum after it then looked partial, the travel grew until a double
+    /// move passed for one quantum, and the cycle timed out. On a few micrometres those models
+    /// read moves of 1-2 um for a true 0.3.
+    to_learn: Option<Judged>,
     /// What the policy remembers: pushes, quanta, crossings, the slip check's reference.
     memory: Memory,
     /// The last rule logged as `Decided` (cleared when a push starts).
@@ -279,8 +277,7 @@ impl Cycle {
             push: None,
             planned: None,
             awaiting_judgement: None,
-            quantum_to_learn: None,
-            stall_to_judge: None,
+            to_learn: None,
             memory: Memory::new(&cfg),
             last_rule: None,
             stream_buffer: Vec::new(),
@@ -814,12 +811,10 @@ impl Cycle {
                 return;
             }
             let moved = judge::moved(&push.before, &e);
-            if push.quantum {
-                self.quantum_to_learn = Some(push);
-            } else {
+            if !push.quantum {
                 judge::learn(&self.cfg, &mut self.memory, &push, moved);
-                self.stall_to_judge = Some(push);
             }
+            self.to_learn = Some(push);
             if let Some(job) = self.pending_friction.take() {
                 if job.number == push.number {
                     self.learn_friction(t, job, moved, station);
@@ -855,8 +850,7 @@ impl Cycle {
         let u = uncertainty::of(&e, &inputs);
         self.last_valid = Some((e, u));
         if e.covered() >= PI {
-            learn_quantum(&self.cfg, &mut self.memory, &mut self.quantum_to_learn, &e);
-            judge_stall(&mut self.memory, &mut self.stall_to_judge, &e);
+            learn_later(&self.cfg, &mut self.memory, &mut self.to_learn, &e);
         }
         let now = Now {
             cfg: &self.cfg,
@@ -871,11 +865,8 @@ impl Cycle {
             spindle: &self.spindle,
         };
         let mut decision = policy::decide(&now, &self.memory);
-        if matches!(decision, Decision::Push { .. }) && learn_quantum(&self.cfg, &mut self.memory, &mut self.quantum_to_learn, &e) {
+        if matches!(decision, Decision::Push { .. }) && learn_later(&self.cfg, &mut self.memory, &mut self.to_learn, &e) {
             decision = policy::decide(&now, &self.memory);
-        }
-        if matches!(decision, Decision::Push { .. }) {
-            judge_stall(&mut self.memory, &mut self.stall_to_judge, &e);
         }
         match decision {
             Decision::Wait(rule) => self.decided(t, rule),
@@ -1277,18 +1268,16 @@ impl Cycle {
     }
 }
 
-/// Judge whether the pending push to the centre stalled (`Cycle::stall_to_judge`) from model
-/// `e`.
-fn judge_stall(memory: &mut Memory, pending: &mut Option<Judged>, e: &Estimate) {
-    if let Some(p) = pending.take() {
-        judge::count_stall(memory, &p, e, judge::moved(&p.before, e));
-    }
-}
-
-/// Learn the pending quantum push's move (`Cycle::quantum_to_learn`) from model `e`; whether
-/// there was one. A free function: the caller holds the cycle's other fields borrowed.
-fn learn_quantum(cfg: &CycleConfig, memory: &mut Memory, pending: &mut Option<Judged>, e: &Estimate) -> bool {
+/// Learn from the pending push (`Cycle::to_learn`) with model `e`: a quantum push's move, a push
+/// to the centre's stall; whether a quantum push was learnt (the decision may change with it). A
+/// free function: the caller holds the cycle's other fields borrowed.
+fn learn_later(cfg: &CycleConfig, memory: &mut Memory, pending: &mut Option<Judged>, e: &Estimate) -> bool {
     let Some(p) = pending.take() else { return false };
-    judge::learn(cfg, memory, &p, judge::moved(&p.before, e));
-    true
+    let moved = judge::moved(&p.before, e);
+    if p.quantum {
+        judge::learn(cfg, memory, &p, moved);
+    } else {
+        judge::count_stall(memory, &p, e, moved);
+    }
+    p.quantum
 }

@@ -57,13 +57,8 @@ impl Cycle {
             theta_rate: if self.still_table(e) { 0.0 } else { self.spindle_speed },
             start_velocity: 0.0,
             // The running offset may lengthen a push, but never shorten it by more than half
-            // its move (a push must still reach the part), nor at all after one that stalled
-            // (with the adaptation on: lengthening after stalls is learning from the pushes).
-            adaptation: self.adaptation.p().max(if self.cfg.adaptation {
-                crate::policy::judge::least_running_offset(&self.memory, e.offset)
-            } else {
-                -0.5 * e.offset
-            }) + detour,
+            // its move (a push must still reach the part), nor at all after one that stalled.
+            adaptation: self.adaptation.p().max(crate::policy::judge::least_running_offset(&self.cfg, &self.memory, e.offset)) + detour,
             fixed_velocity: self.cfg.fixed_velocity.or(fine_velocity),
             // Long pushes are scaled by the part's measured response; short ones learn P.
             response: if e.offset > self.cfg.adaptation_config.learn_below { self.adaptation.response() } else { 1.0 },

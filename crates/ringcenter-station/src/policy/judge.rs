@@ -167,10 +167,11 @@ pub fn count_stall(memory: &mut Memory, push: &Judged, after: &Estimate, moved: 
 /// running offset learnt on long pushes at low friction is far too short for the last
 /// micrometres: a 1.45 kg sweep part at mu_s 0.10 (`range_sweep` part 2079) carried -142 um
 /// into its pushes from 2.6 um, each asked half the offset, pressed 1.8 um without breaking the
-/// part loose (0.3 um moves), and the same push repeated 23 times to the timeout.
-pub fn least_running_offset(memory: &Memory, d: f64) -> f64 {
+/// part loose (0.3 um moves), and the same push repeated 23 times to the timeout. Lengthening
+/// after stalls is learning from the pushes: with the adaptation off it is off too.
+pub fn least_running_offset(cfg: &CycleConfig, memory: &Memory, d: f64) -> f64 {
     match memory.stalled {
-        0 => -0.5 * d,
+        n if n == 0 || !cfg.adaptation => -0.5 * d,
         n => 0.5 * (n - 1) as f64 * d,
     }
 }
@@ -287,13 +288,13 @@ mod tests {
         let d = 2.6e-6;
         let p = push(at(d, 0.3), false);
         // Before any stall the running offset may shorten a push by half its offset.
-        assert_eq!(least_running_offset(&memory, d), -0.5 * d);
+        assert_eq!(least_running_offset(&cfg, &memory, d), -0.5 * d);
         // The part stayed where it was: a stall, and the next push asks the whole offset.
         let after = at(2.5e-6, 0.5);
         count_stall(&mut memory, &p, &after, moved(&p.before, &after));
-        assert_eq!((memory.stalled, least_running_offset(&memory, d)), (1, 0.0));
+        assert_eq!((memory.stalled, least_running_offset(&cfg, &memory, d)), (1, 0.0));
         count_stall(&mut memory, &p, &after, moved(&p.before, &after));
-        assert_eq!(least_running_offset(&memory, d), 0.5 * d);
+        assert_eq!(least_running_offset(&cfg, &memory, d), 0.5 * d);
         // A push that moved the part (here across the centre, to as far off) is no stall.
         let across = at(2.5e-6, 0.3 + std::f64::consts::PI);
         count_stall(&mut memory, &p, &across, moved(&p.before, &across));
