@@ -2,7 +2,8 @@
 //! CYCLES FIRST_SEED` runs one cycle of each of CYCLES unseen parts (`ringcenter_runner::sweep`:
 //! mass 0.5-70 kg, OD 60-400 mm, true mu_s 0.10-0.25 with the controller told 0.15, form up to 10
 //! um at 2-10 UPR) and prints the verdicts, false accepts, times by mass decade and every cycle
-//! that did not end ok.
+//! that did not end ok. `MASS_KG=LO,HI` draws the masses log-uniform in LO-HI kg instead (the
+//! rest of each draw unchanged), to study one class of parts.
 use rayon::prelude::*;
 use ringcenter_presets::load_station;
 use ringcenter_runner::run::run_cycle;
@@ -14,10 +15,21 @@ fn main() {
     let n: u64 = a.first().and_then(|s| s.parse().ok()).unwrap_or(100);
     let first: u64 = a.get(1).and_then(|s| s.parse().ok()).unwrap_or(1000);
     let station = load_station("thesis-prototype").unwrap();
+    let masses: Option<(f64, f64)> = std::env::var("MASS_KG").ok().map(|v| {
+        let (lo, hi) = v.split_once(',').expect("MASS_KG=LO,HI");
+        (lo.parse().expect("MASS_KG low"), hi.parse().expect("MASS_KG high"))
+    });
     let rows: Vec<_> = (first..first + n)
         .into_par_iter()
         .map(|seed| {
-            let spec = sweep::spec(&station, seed);
+            let mut spec = sweep::spec(&station, seed);
+            if let Some((lo, hi)) = masses {
+                // The draw's own mass fraction within the design range, mapped onto LO-HI.
+                let f = (spec.part.mass_kg / sweep::MASS_KG.0).ln() / (sweep::MASS_KG.1 / sweep::MASS_KG.0).ln();
+                spec.part.mass_kg = lo * (hi / lo).powf(f);
+                spec.part.description = format!("{} (mass {:.2} kg)", spec.part.description, spec.part.mass_kg);
+                spec.config = ringcenter_station::CycleConfig::new(&station, &spec.part);
+            }
             let out = run_cycle(&spec);
             (seed, spec, out)
         })

@@ -91,7 +91,9 @@ fn parts_outside_the_station_are_refused_before_motion() {
 /// its double quanta (friction-scaled travel), a 53 kg ring at mu_s 0.10 thrown once past its
 /// first offset, 22-57 kg rings at mu_s 0.22-0.24 whose travel sat on the plateau's foot, and
 /// light rings whose last pushes stalled, repeated as shortened as before (0.6-1.9 kg at mu_s
-/// 0.10 and 0.23: sweep parts 2079, 5101, 9038).
+/// 0.10 and 0.23: sweep parts 2079, 5101, 9038), and middle parts whose smallest move was learnt
+/// from their own overshoots and swung their detours wider to the timeout (4.1-5.5 kg at mu_s
+/// 0.16-0.25: sweep parts 2018, 2269, 2280, 5068, 5114, 5249, 9098).
 #[test]
 fn cycles_that_failed_on_the_way_centre() {
     let station = common::station();
@@ -102,7 +104,7 @@ fn cycles_that_failed_on_the_way_centre() {
         let out = common::run_seed(&station, &big, &big, &config, seed);
         assert!(common::ok(&out, &config), "ring-70kg cycle {k} of batch 1000: {} ({})", out.result.verdict.name(), out.result.decided_by);
     }
-    for seed in [1042, 2099, 2108, 2154, 2165, 2255, 2079, 5101, 9038] {
+    for seed in [1042, 2099, 2108, 2154, 2165, 2255, 2079, 5101, 9038, 2018, 2269, 2280, 5068, 5114, 5249, 9098] {
         let spec = sweep::spec(&station, seed);
         let out = run_cycle(&spec).unwrap();
         assert!(common::ok(&out, &spec.config), "sweep {seed} ({}): {} ({})", spec.part.description, out.result.verdict.name(), out.result.decided_by);

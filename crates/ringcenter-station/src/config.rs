@@ -464,10 +464,12 @@ impl CycleConfig {
             estop_on_push: None,
             min_move: {
                 // The 1-D jump after breakaway under a still pusher: 2 (F_s - F_k) / k; the
-                // twin's compliant slide and the turning table make it about twice that.
+                // twin's compliant slide and the turning table make it about twice that, and
+                // that twice is what must exceed the tolerance (it asked the single jump to, so
+                // 2-4 kg parts, whose true jumps reach 5-12 um at high friction, had no detour).
                 let k = station.pusher.stiffness_n_per_mm * 1e3;
                 let jump = 2.0 * (mu - 0.75 * mu) * part.mass_kg * 9.80665 / k;
-                (jump > 2.5e-6).then_some(2.0 * jump)
+                (2.0 * jump > 2.5e-6).then_some(2.0 * jump)
             },
             detour_factor: 1.5,
             // The one-quantum push of the planner's model: its plateau's middle and its quantum as

@@ -89,9 +89,9 @@ pub fn runs_away(cfg: &CycleConfig, memory: &mut Memory, push: &Judged, e: &Esti
 /// (pushed this slowly, the force peaks at F_s); one that moved it by something like a quantum
 /// measures the quantum; one that did not break it
 /// loose (presliding only), one that stopped short of a quantum and one that moved it twice
-/// move the travel (`endgame::quantum_travel`). A plain push that broke the part loose and
-/// threw it further than asked by more than the tolerance shows the smallest move (learnt up,
-/// never down).
+/// move the travel (`endgame::quantum_travel`). A plain push asked for less than the smallest
+/// move believed that broke the part loose and threw it further than asked by more than the
+/// tolerance, and further than that belief, shows the smallest move (learnt up, never down).
 pub fn learn(cfg: &CycleConfig, memory: &mut Memory, push: &Judged, moved: f64) {
     if let (true, Some(q)) = (push.quantum, super::endgame::quantum(cfg, memory)) {
         if moved < QUANTUM_NONE * q {
@@ -141,7 +141,13 @@ pub fn learn(cfg: &CycleConfig, memory: &mut Memory, push: &Judged, moved: f64) 
         memory.quantum_short = None;
     }
     if let (false, Some(m)) = (push.quantum, memory.min_move) {
-        if push.asked < 1.5 * m && moved > push.asked + cfg.tolerance && moved > m {
+        // Only a push asked for less than the smallest move is evidence of it: one asked for
+        // more that went further is the push's own error, which grows with its size. Learning
+        // from those (asked up to 1.5 m, as before) fed the detour, which is 1.5 m: the push
+        // back from the detour overshot by some micrometres, the smallest move grew, the
+        // detour with it, and a 5.2 kg sweep part at mu_s 0.22 (`range_sweep` part 2269) swung
+        // from 4 to 112 um and back until the timeout (docs/cycle.md).
+        if push.asked < m && moved > push.asked + cfg.tolerance && moved > m {
             memory.min_move = Some(0.5 * (m + moved));
         }
     }
@@ -303,6 +309,24 @@ mod tests {
         count_stall(&mut memory, &p, &after, moved(&p.before, &after));
         count_stall(&mut memory, &push(at(d, 0.3), true), &after, 0.0);
         assert_eq!(memory.stalled, 1);
+    }
+
+    #[test]
+    fn only_a_push_asked_below_the_smallest_move_teaches_it() {
+        let cfg = config(5.2);
+        let mut memory = Memory::new(&cfg);
+        let m = memory.min_move.expect("a 5.2 kg part's breakaway jump exceeds the tolerance");
+        // Asked for more than the smallest move and thrown further: the push's error, not the
+        // smallest move.
+        let long = Judged { asked: 1.2 * m, ..push(at(1.2 * m, 0.3), false) };
+        learn(&cfg, &mut memory, &long, 1.2 * m + 3.0 * cfg.tolerance);
+        assert_eq!(memory.min_move, Some(m));
+        // Asked for less and thrown beyond it: the part cannot move less; the belief moves up
+        // halfway to what it showed.
+        let short = Judged { asked: 0.8 * m, ..push(at(0.8 * m, 0.3), false) };
+        let jump = 0.8 * m + 2.0 * cfg.tolerance;
+        learn(&cfg, &mut memory, &short, jump);
+        assert_eq!(memory.min_move, Some(0.5 * (m + jump)));
     }
 
     #[test]
