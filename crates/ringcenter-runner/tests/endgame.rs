@@ -48,3 +48,41 @@ fn a_landing_just_outside_on_one_revolution_is_not_pushed_out_again() {
 fn a_landing_at_the_limit_is_judged_on_two_revolutions() {
     assert_centres(2, 0, 46, true);
 }
+
+/// After a push on a standing table the cycle measures while the table speeds up again (issue
+/// 13: it waited for the speed, a second a push), a sample only where the angle has advanced by
+/// what a tick turns at the speed it is going to, so that the slow first degrees are not
+/// crowded into the fit; the cycle still centres.
+#[test]
+fn the_table_speeding_up_after_a_standing_push_is_measured_at_its_final_spacing() {
+    use ringcenter_station::events::Event;
+    let p = common::part("thesis-part-4");
+    let config = common::config(&p);
+    let (w_max, dt) = (config.spindle_max_speed, config.servo_period());
+    let o = common::run(&p, config, 7, 5e-3, 0.7);
+    assert!(o.result.centered && o.final_offset_true() <= 2.5e-6, "{} ({})", o.result.verdict.name(), o.result.decided_by);
+    let log: Vec<_> = o.log.iter().collect();
+    let mut stopped = false;
+    let mut resumes = 0;
+    for (i, e) in log.iter().enumerate() {
+        match e.event {
+            Event::SpindleSpeed { speed } if speed == 0.0 => stopped = true,
+            Event::SpindleSpeed { speed } if stopped && speed > 0.0 => {
+                stopped = false;
+                resumes += 1;
+                assert!((speed - w_max).abs() < 1e-9, "resumes at {speed} rad/s");
+                // The ramp to 60 rpm takes a second at the spindle's 60 rpm/s: its first 0.9 s.
+                let thetas: Vec<f64> =
+                    log[i..].iter().take_while(|s| s.t < e.t + 0.9).filter_map(|s| if let Event::Sample(x) = s.event { Some(x.theta) } else { None }).collect();
+                // 0.9 s of ramp turns the table 146 deg: about 40 samples at 3.6 deg, against
+                // 90 ticks.
+                assert!((30..=50).contains(&thetas.len()), "{} samples in the ramp at {:.2} s", thetas.len(), e.t);
+                for w in thetas.windows(2) {
+                    assert!((w[1] - w[0]).abs() >= w_max * dt * (1.0 - 1e-9), "spacing {:.3} deg at {:.2} s", (w[1] - w[0]).to_degrees(), e.t);
+                }
+            }
+            _ => {}
+        }
+    }
+    assert!(resumes >= 1, "no push on a standing table in this cycle");
+}

@@ -200,6 +200,11 @@ pub struct Cycle {
     spindle_settled_at: f64,
     /// The table speed to turn at again after a push on a standing table, rad/s (0: none).
     resume_speed: f64,
+    /// While the table speeds up again after such a push, a sample is taken only this far in
+    /// angle from the last one taken, rad: the spacing a tick gives at the speed it is going
+    /// to (0: every tick).
+    spin_up_spacing: f64,
+    last_sample_theta: f64,
     /// The table speed before a slower second look (0: none): the look is for that one model's
     /// window, and the table turns at this again after the push that follows.
     before_second_look: f64,
@@ -295,6 +300,8 @@ impl Cycle {
             pending_gap: 0.0,
             spindle_settled_at: 0.0,
             resume_speed: 0.0,
+            spin_up_spacing: 0.0,
+            last_sample_theta: f64::NAN,
             before_second_look: 0.0,
             retract_commanded: false,
             wait_prev_theta: f64::NAN,
@@ -485,7 +492,12 @@ impl Cycle {
         }
 
         // Acquisition: one (theta, r) point per tick while collecting; never a rejected one.
-        if self.collecting && touching && !rejected {
+        if self.spin_up_spacing > 0.0 && t >= self.spindle_settled_at {
+            self.spin_up_spacing = 0.0;
+        }
+        let spaced = !((theta - self.last_sample_theta).abs() < self.spin_up_spacing);
+        if self.collecting && touching && !rejected && spaced {
+            self.last_sample_theta = theta;
             let s = Sample { theta, r: slide - ext + self.cfg.face_extension, slide, extension: ext };
             if self.queue.len() < self.queue.capacity() {
                 self.queue.push(s);
@@ -554,14 +566,19 @@ impl Cycle {
                     return;
                 }
                 if self.phase == Phase::Settle && t - self.phase_since >= self.cfg.settle {
-                    // After a push on a standing table, turn again and measure once the table
-                    // turns steadily (samples at one angle would weigh it in the fit).
+                    // After a push on a standing table, turn again and measure while the table
+                    // speeds up, at the angular spacing of the speed it is going to: every
+                    // tick's sample would crowd the slow first degrees and weigh them in the
+                    // fit. (Waiting for the speed cost a second a push on the heavy parts: the
+                    // spin-up turns the table half a revolution.)
                     if self.resume_speed > 0.0 {
                         let speed = std::mem::take(&mut self.resume_speed);
                         let offset = self.last_valid.map_or(self.cfg.max_offset, |(e, _)| e.offset);
                         self.set_spindle(t, speed, offset, station);
+                        self.spin_up_spacing = speed * self.cfg.servo_period();
+                        self.last_sample_theta = f64::NAN;
                     }
-                    if t >= self.spindle_settled_at {
+                    if t >= self.spindle_settled_at || self.spin_up_spacing > 0.0 {
                         self.collecting = true;
                         self.enter(t, Phase::Follow);
                     }
