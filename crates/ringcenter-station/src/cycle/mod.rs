@@ -200,6 +200,8 @@ pub struct Cycle {
     spindle_settled_at: f64,
     /// The table speed to turn at again after a push on a standing table, rad/s (0: none).
     resume_speed: f64,
+    /// When the last push's controlled move ended: the settle counts from here.
+    move_done_at: f64,
     /// While the table speeds up again after such a push, a sample is taken only this far in
     /// angle from the last one taken, rad: the spacing a tick gives at the speed it is going
     /// to (0: every tick).
@@ -300,6 +302,7 @@ impl Cycle {
             pending_gap: 0.0,
             spindle_settled_at: 0.0,
             resume_speed: 0.0,
+            move_done_at: 0.0,
             spin_up_spacing: 0.0,
             last_sample_theta: f64::NAN,
             before_second_look: 0.0,
@@ -565,7 +568,11 @@ impl Cycle {
                 if self.fault.is_some() {
                     return;
                 }
-                if self.phase == Phase::Settle && t - self.phase_since >= self.cfg.settle {
+                // The settle is the part's time to finish sliding, from the move's end: a lifted
+                // probe's back-off and lowering spend part or all of it (0.27 s on a light
+                // part, whose longest free slide, at the top push velocity and the lowest
+                // friction of the design range, is 0.11 s).
+                if self.phase == Phase::Settle && t - self.move_done_at >= self.cfg.settle {
                     // After a push on a standing table, turn again and measure while the table
                     // speeds up, at the angular spacing of the speed it is going to: every
                     // tick's sample would crowd the slow first degrees and weigh them in the
@@ -648,6 +655,7 @@ impl Cycle {
                 self.track_force(force);
                 if fb.slide_motion_done {
                     let p = self.push.take().expect("a push is active in its controlled move");
+                    self.move_done_at = t;
                     let out = PushOutcome {
                         number: p.number,
                         peak_force: p.peak_force,
