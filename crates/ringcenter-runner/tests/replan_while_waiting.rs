@@ -12,10 +12,13 @@ use ringcenter_station::events::{Event, Phase};
 fn replanned_share(replan: bool) -> (usize, usize) {
     let p = part("thesis-part-1");
     let (mut replanned, mut total) = (0, 0);
-    for (seed, offset_mm, dir) in [(31u64, 6.0, 0.4), (32, 12.0, 2.5), (33, 3.0, 4.0), (34, 17.0, 5.5)] {
+    // Forty cycles, the offsets drawn as a batch draws them: four cycles' 16-20 pushes left the
+    // share to chance.
+    for seed in 31u64..71 {
+        let (offset, dir) = ringcenter_runner::run::random_offset(seed, 1e-3, 20e-3);
         let mut c = config(&p);
         c.replan_while_waiting = replan;
-        let o = run(&p, c, seed, offset_mm * 1e-3, dir);
+        let o = run(&p, c, seed, offset, dir);
         assert!(o.result.centered && o.result.fault.is_none(), "seed {seed}: {:?}", o.result);
         assert!(o.final_offset_true() <= 2.5e-6, "seed {seed}: {} um", o.final_offset_true() * 1e6);
         let mut during_wait: Vec<f64> = Vec::new();
@@ -47,8 +50,10 @@ fn light_pushes_are_played_from_the_models_of_their_wait() {
     let (on, n_on) = replanned_share(true);
     let (off, n_off) = replanned_share(false);
     println!("replanning: {on} of {n_on} pushes from a model of their wait; without: {off} of {n_off}");
-    // Measured (seeds 31-34): 19 of 19, and 0 of 23 without. Re-planned every 30 deg of turn,
-    // a push whose wait is shorter keeps its first plan, hence 80 %, not all.
+    // Measured (seeds 31-70): 154 of 177, and 0 of 175 without (138 of 164 before the settle
+    // counted from the move's end; on the four cycles this test once ran, 19 of 19 on older
+    // code, 13 of 16 and then 15 of 20). Re-planned every 30 deg of turn, a push whose wait is
+    // shorter keeps its first plan, hence 80 %, not all.
     assert!(on * 10 >= n_on * 8, "replanning: {on} of {n_on} pushes from a model of their wait");
     assert_eq!(off, 0, "without: {off} of {n_off} pushes from a model of their wait");
 }

@@ -494,7 +494,9 @@ impl Cycle {
             self.fail(t, fault, station);
         }
 
-        // Acquisition: one (theta, r) point per tick while collecting; never a rejected one.
+        // Acquisition: one (theta, r) point per tick while collecting; never a rejected one;
+        // while the table speeds up after a standing push, one per `spin_up_spacing` of turn
+        // (the first after the push always: its last angle is NaN).
         if self.spin_up_spacing > 0.0 && t >= self.spindle_settled_at {
             self.spin_up_spacing = 0.0;
         }
