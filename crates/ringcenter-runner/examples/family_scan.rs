@@ -8,9 +8,8 @@ fn main() {
     let part = load_part("thesis-part-4").unwrap();
     for mass in [1.0, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0, 7.0, 8.0, 10.0, 20.0] {
         let mut line = format!("{mass:5.1} kg:");
+        let cfg = CycleConfig::new(&station, &PartPreset { mass_kg: mass, ..part.clone() });
         for mu in [0.10, 0.15, 0.20, 0.25] {
-            let p = PartPreset { mass_kg: mass, ..part.clone() };
-            let cfg = CycleConfig::new(&station, &p);
             let model = ringcenter_core::planning::reaction::ReactionParams {
                 mu_static: mu,
                 mu_kinetic: 0.75 * mu,

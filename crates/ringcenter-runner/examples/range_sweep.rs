@@ -15,9 +15,15 @@ fn main() {
     let n: u64 = a.first().and_then(|s| s.parse().ok()).unwrap_or(100);
     let first: u64 = a.get(1).and_then(|s| s.parse().ok()).unwrap_or(1000);
     let station = load_station("thesis-prototype").unwrap();
-    let masses: Option<(f64, f64)> = std::env::var("MASS_KG").ok().map(|v| {
-        let (lo, hi) = v.split_once(',').expect("MASS_KG=LO,HI");
-        (lo.parse().expect("MASS_KG low"), hi.parse().expect("MASS_KG high"))
+    let masses = std::env::var("MASS_KG").ok().map(|v| {
+        let range = v.split_once(',').and_then(|(lo, hi)| Some((lo.trim().parse::<f64>().ok()?, hi.trim().parse::<f64>().ok()?)));
+        match range {
+            Some((lo, hi)) if lo > 0.0 && hi >= lo => (lo, hi),
+            _ => {
+                eprintln!("MASS_KG={v:?}: expected LO,HI in kg with 0 < LO <= HI, e.g. MASS_KG=2,8");
+                std::process::exit(2);
+            }
+        }
     });
     let rows: Vec<_> = (first..first + n)
         .into_par_iter()

@@ -360,6 +360,8 @@ impl CycleConfig {
         });
         let heavy = physics.heavy();
         let gains = Gains::for_part(part, &physics);
+        // Centred within this, m (the station's 2.5 um).
+        let tolerance = 2.5e-6;
         let mut estimator = EstimatorConfig::default();
         estimator.probe_line.offset = station.probe.line_offset_mm * 1e-3;
         estimator.capacity = 16384;
@@ -368,7 +370,7 @@ impl CycleConfig {
             roller_radius: if station.probe.bridging { station.probe.roller_radius_mm * 1e-3 } else { 0.0 },
             model_every: 5f64.to_radians(),
             comm_rate: 10.0,
-            tolerance: 2.5e-6,
+            tolerance,
             method: Method::Taubin,
             estimator,
             validity: Validity { band: Band::Covariance, ..Validity::default() },
@@ -469,7 +471,7 @@ impl CycleConfig {
                 // 2-4 kg parts, whose true jumps reach 5-12 um at high friction, had no detour).
                 let k = station.pusher.stiffness_n_per_mm * 1e3;
                 let jump = 2.0 * (mu - 0.75 * mu) * part.mass_kg * 9.80665 / k;
-                (2.0 * jump > 2.5e-6).then_some(2.0 * jump)
+                (2.0 * jump > tolerance).then_some(2.0 * jump)
             },
             detour_factor: 1.5,
             // The one-quantum push of the planner's model: its plateau's middle and its quantum as

@@ -318,12 +318,12 @@ mod tests {
         let m = memory.min_move.expect("a 5.2 kg part's breakaway jump exceeds the tolerance");
         // Asked for more than the smallest move and thrown further: the push's error, not the
         // smallest move.
-        let long = Judged { asked: 1.2 * m, ..push(at(1.2 * m, 0.3), false) };
+        let long = push(at(1.2 * m, 0.3), false);
         learn(&cfg, &mut memory, &long, 1.2 * m + 3.0 * cfg.tolerance);
         assert_eq!(memory.min_move, Some(m));
         // Asked for less and thrown beyond it: the part cannot move less; the belief moves up
         // halfway to what it showed.
-        let short = Judged { asked: 0.8 * m, ..push(at(0.8 * m, 0.3), false) };
+        let short = push(at(0.8 * m, 0.3), false);
         let jump = 0.8 * m + 2.0 * cfg.tolerance;
         learn(&cfg, &mut memory, &short, jump);
         assert_eq!(memory.min_move, Some(0.5 * (m + jump)));
