@@ -44,7 +44,7 @@ use ringcenter_core::geometry::Estimate;
 use ringcenter_core::planning::adaptation::{Adaptation, Centre};
 use ringcenter_core::planning::compensation::CompensationConfig;
 use ringcenter_core::planning::planner::{FullPlan, Planner};
-use ringcenter_core::planning::push::surface_on_line;
+use ringcenter_core::planning::push::{surface_on_line, PushPlan};
 use ringcenter_core::planning::spindle::SpindleRule;
 use ringcenter_core::planning::velocity::EnergyBalance;
 use ringcenter_hal::{Command, Feedback, HalError, Station, StationInfo};
@@ -629,8 +629,8 @@ impl Cycle {
             }
             Phase::Pause => {
                 self.track_force(force);
-                if t - self.phase_since >= self.cfg.moves.pause - 1e-9 {
-                    let p = self.push.expect("a push is active in its pause");
+                let p = self.push.expect("a push is active in its pause");
+                if self.pause_over(t, theta, &p.plan.push) {
                     if self.cfg.estop_on_push == Some(p.number) {
                         let _ = station.command(Command::EStop);
                         self.fail(t, Fault::EStop, station);
@@ -1073,6 +1073,29 @@ impl Cycle {
         if t >= self.spindle_settled_at + self.cfg.servo_period() {
             self.start_push(t, planned, station);
         }
+    }
+
+    /// Is the pause before the controlled move over? On a standing table, after the planned
+    /// pause. On a turning one, where the controlled move starts at the table angle its plan
+    /// (its lead angle) assumed: the push starts on a tick within a step of its start angle
+    /// and the jump-in's end is seen on the tick after it, so a fixed pause would start the
+    /// move up to two ticks (at 60 rpm and the 100 Hz servo, 7 deg) late, and the part's move
+    /// would point that far off the axis. The pause ends on the tick nearest the planned angle
+    /// (within half a step), so the move's error is at most half a tick's turn; it never
+    /// lasts less than half the planned pause (the slide's settling after the jump-in).
+    fn pause_over(&self, t: f64, theta: f64, plan: &PushPlan) -> bool {
+        let paused = t - self.phase_since + 1e-9;
+        let w = self.spindle_speed;
+        if w == 0.0 {
+            return paused >= plan.pause_time;
+        }
+        if paused < 0.5 * plan.pause_time {
+            return false;
+        }
+        let at = plan.theta_start + w * (plan.rough_time + plan.pause_time);
+        let ahead = ((at - theta) * w.signum() + PI).rem_euclid(TAU) - PI;
+        // Bounded by twice the pause, should the angle ever be missed.
+        ahead <= 0.5 * w.abs() * self.cfg.servo_period() || paused >= 2.0 * plan.pause_time
     }
 
     fn maybe_start_push(&mut self, t: f64, theta: f64, station: &mut dyn Station) {
