@@ -10,6 +10,7 @@ use ringcenter_core::planning::push::MoveParams;
 use ringcenter_core::planning::push_friction::{estimate_push, PushObservation};
 use ringcenter_core::planning::reaction::{mm_per_min, simulate, ConstantVelocity, ReactionParams, ReactionTable, TableConfig};
 use ringcenter_core::planning::servo_slide::ServoSlide;
+use ringcenter_core::planning::table_slide::{table_move, PartOnTable};
 use ringcenter_core::planning::velocity::EnergyBalance;
 
 fn benches(c: &mut Criterion) {
@@ -18,6 +19,7 @@ fn benches(c: &mut Criterion) {
     let planner = Planner {
         energy: EnergyBalance { restitution: 0.85, mu_kinetic: p.mu_kinetic, part_mass: p.mass, slide_mass: None, max_velocity: 5.0 / 60.0 },
         moves: MoveParams::THESIS,
+        aim_by_model: false,
         compensation: CompensationConfig::ON,
         reaction: Some(p),
         shaping: Some(filter.clone()),
@@ -35,6 +37,11 @@ fn benches(c: &mut Criterion) {
     };
 
     c.bench_function("full_push_plan", |b| b.iter(|| planner.plan(black_box(&input)).unwrap()));
+    // Its planar turning-table model alone (a light part: the stiffest contact, the finest step).
+    let light_part = PartOnTable { hold: 0.15 * 9.80665, kinetic: 0.1125 * 9.80665, viscous: 100.0 / 18.9, stiffness: 1.2e6 / 0.77, damping: 1000.0 / 0.77 };
+    let light_input = PlanInput { offset: 8e-3, radius: 0.062, theta_rate: 6.28, ..input };
+    let light_plan = planner.plan(&light_input).unwrap().push;
+    c.bench_function("turning_table_move_0_77kg_8mm", |b| b.iter(|| table_move(black_box(&light_plan), 8e-3, 0.062, 6.28, 0.0, &light_part)));
 
     let push = grid_push_profile(-1.2e-3, mm_per_min(800.0), 2.56, 1e-3).unwrap();
     let mut out = vec![0.0; 4096];

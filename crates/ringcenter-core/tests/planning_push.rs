@@ -22,6 +22,7 @@ fn request(d: f64, r: f64, w: f64, v: f64) -> PushRequest {
         shortening: 0.0,
         extra_lag: 0.0,
         free_slide: 0.0,
+        aim_offset: 0.0,
     }
 }
 
@@ -83,6 +84,7 @@ fn lead_converges_where_the_move_time_has_a_corner() {
         shortening: 0.7341 * 0.016596,
         extra_lag: 0.05701,
         free_slide: 0.0,
+        aim_offset: 0.0,
     };
     let p = plan_push(&req, &MoveParams::THESIS).unwrap();
     assert!((p.lead_angle - req.theta_rate * (p.total_time + req.extra_lag)).abs() < 1e-9 * p.lead_angle.abs().max(1.0));
@@ -114,6 +116,7 @@ fn check_fixed_point((d, r, rpm, v_mm_min, gap, v0, short_frac, lag): Inputs) ->
         shortening: short_frac * d,
         extra_lag: lag,
         free_slide: 0.0,
+        aim_offset: 0.0,
     };
     let p = plan_push(&req, &MoveParams::THESIS).map_err(|e| TestCaseError::fail(format!("{req:?}: {e}")))?;
     // Fixed point of eq. 5.17 and the distances of eq. 5.6.

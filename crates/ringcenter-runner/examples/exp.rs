@@ -1,8 +1,10 @@
 //! Experiments on the cycle's settings: `exp CYCLES SEED PART...` runs the batch of `ringcenter
 //! batch` with settings overridden from the environment (FINE_V mm/min, QTRAVEL um, Q0 um,
 //! FINE_BELOW um, STILL_BELOW um, RESPONSE_GAIN, COMP=0|1, EST=0|1, NORUNAWAY=1,
-//! SETTLE s, FORM_FIRST=0|1, REPLAN=0|1, PARKED=1: the slide starts at the park position) and prints its table rows, for
-//! before/after figures, and the cycles that did not end truly centred; PHASES=1 adds the mean time per phase up to the verdict, and after it.
+//! SETTLE s, FORM_FIRST=0|1, REPLAN=0|1, AIM=0|1 (aim by the turning-table model),
+//! PARKED=1: the slide starts at the park position) and prints its table rows, for
+//! before/after figures, and the cycles that did not end truly centred; PHASES=1 adds the mean time per phase up to the verdict, and after it;
+//! LANDINGS=1 where the pushes land, by the offset before them.
 use rayon::prelude::*;
 use ringcenter_presets::{load_part, load_station};
 use ringcenter_runner::batch::{cycle_seed, summarise};
@@ -66,6 +68,9 @@ fn main() {
             if let Some(v) = env("REPLAN") {
                 c.replan_while_waiting = v != 0.0;
             }
+            if let Some(v) = env("AIM") {
+                c.aim_by_turning_model = v != 0.0;
+            }
             if let Some(s) = env("SETTLE") {
                 c.settle = s;
             }
@@ -122,6 +127,67 @@ fn main() {
                     o.result.centered,
                     o.final_offset_true() * 1e6,
                     o.pushes.len()
+                );
+            }
+        }
+        if std::env::var("LANDINGS").is_ok() {
+            // Where the pushes land, by the true offset before them: how many, the median share of
+            // the offset left, the share that overshot, the median angular error; the estimate's
+            // errors at the push; the move along the line to the axis; the mean signed angle of
+            // the true move off the axis, the planar turning-table model's predicted one, and
+            // the mean miss between them.
+            let bins = [(1e-3, f64::INFINITY), (100e-6, 1e-3), (20e-6, 100e-6), (5e-6, 20e-6), (0.0, 5e-6)];
+            for (lo, hi) in bins {
+                let mut left = Vec::new();
+                let (mut over, mut ang, mut est_dir, mut est_mag, mut along) = (0usize, Vec::new(), Vec::new(), Vec::new(), Vec::new());
+                let mut bend = Vec::new();
+                for o in &outs {
+                    let plans: Vec<_> = o
+                        .log
+                        .iter()
+                        .filter_map(|e| match &e.event {
+                            ringcenter_station::Event::PushPlanned(p) => Some(*p),
+                            _ => None,
+                        })
+                        .collect();
+                    for p in &o.pushes {
+                        let b = p.before[0].hypot(p.before[1]);
+                        if b >= lo && b < hi {
+                            left.push(p.after[0].hypot(p.after[1]) / b);
+                            over += p.overshoot as usize;
+                            ang.push(p.angular_error.abs().to_degrees());
+                            // The move along the line to the axis, as a share of the offset.
+                            let (ux, uy) = (-p.before[0] / b, -p.before[1] / b);
+                            along.push(((p.after[0] - p.before[0]) * ux + (p.after[1] - p.before[1]) * uy) / b);
+                            if let Some(plan) = plans.iter().find(|q| q.number == p.number) {
+                                let d = (plan.direction - p.before[1].atan2(p.before[0]) + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+                                    - std::f64::consts::PI;
+                                est_dir.push(d.abs().to_degrees());
+                                est_mag.push(plan.offset / b);
+                                bend.push((p.angular_error.to_degrees(), plan.predicted_deflection.to_degrees()));
+                            }
+                        }
+                    }
+                }
+                let med = |v: &mut Vec<f64>| {
+                    v.sort_by(|a, b| a.total_cmp(b));
+                    v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
+                };
+                let n = left.len();
+                let mean = |f: &dyn Fn(&(f64, f64)) -> f64| bend.iter().map(f).sum::<f64>() / bend.len().max(1) as f64;
+                println!(
+                    "    before {:>7.0}-{:<7.0} um: {n:5} pushes, left median {:.3}, overshot {:.2}, angle median {:.2} deg; estimate's direction error median {:.2} deg, estimate / true {:.3}; moved along / offset median {:.3}; bend true {:.2}, model {:.2}, |miss| {:.2} deg",
+                    lo * 1e6,
+                    hi * 1e6,
+                    med(&mut left),
+                    over as f64 / n.max(1) as f64,
+                    med(&mut ang),
+                    med(&mut est_dir),
+                    med(&mut est_mag),
+                    med(&mut along),
+                    mean(&|b| b.0),
+                    mean(&|b| b.1),
+                    mean(&|b| (b.0 - b.1).abs())
                 );
             }
         }

@@ -1,7 +1,7 @@
 //! One cycle push by push with the truth: `try PART OFFSET_MM SEED [DIR]`, or `try PART kN
 //! [BATCH_SEED]` for cycle N of `ringcenter batch --seed BATCH_SEED` (default 1000; VERBOSE=1
 //! adds the plan, the push outcome and the adaptation events; PARKED=1 starts the slide parked); `try sweep-SEED` runs the
-//! design-range sweep's cycle SEED.
+//! design-range sweep's cycle SEED. TRACE=N prints the twin's truth through push N.
 use ringcenter_presets::*;
 use ringcenter_runner::run::*;
 use ringcenter_station::*;
@@ -40,7 +40,61 @@ fn main() {
         }
     };
     println!("{}", spec.part.description);
-    let out = run_cycle(&spec).unwrap();
+    // TRACE=N: the twin's truth through push N at every servo tick (the table-frame centre's
+    // move since the push started, in that moment's world axes; the world centre; the part's
+    // velocity on the table; the slide; the part's mode and the contact).
+    let trace_push: Option<usize> = std::env::var("TRACE").ok().and_then(|s| s.parse().ok());
+    let mut samples = Vec::new();
+    let out = run_cycle_tapped(&spec, |s| {
+        if trace_push.is_some() {
+            let o = s.inner().oracle();
+            samples.push((o.time, o.table_angle, o.part_centre, o.part_velocity, o.contact, o.part_mode, o.slide_position));
+        }
+    })
+    .unwrap();
+    if let Some(n) = trace_push {
+        let start = out.log.iter().find_map(|e| matches!(e.event, Event::PushStarted { number } if number == n).then_some(e.t)).unwrap();
+        // The twin's clock runs from its own start; the first sample is one servo tick in.
+        let zero = samples[0].0 - spec.config.servo_period();
+        for s in samples.iter_mut() {
+            s.0 -= zero;
+        }
+        let t0 = samples.iter().position(|s| s.0 >= start - 1e-9).unwrap();
+        let (c0, th0) = (samples[t0].2, samples[t0].1);
+        if let Some(Event::PushPlanned(p)) = out.log.iter().map(|e| &e.event).find(|e| matches!(e, Event::PushPlanned(p) if p.number == n)) {
+            println!(
+                "  at the start: table angle {:.4} (planned theta_start {:.4}), centre direction {:.4} (estimate {:.4}), world angle {:.2} deg (lead {:.2} deg)",
+                th0,
+                p.theta_start,
+                c0[1].atan2(c0[0]),
+                p.direction,
+                (c0[1].atan2(c0[0]) - th0).to_degrees().rem_euclid(360.0),
+                p.lead_angle.to_degrees()
+            );
+        }
+        for s in samples[t0..].iter().take_while(|s| s.0 <= start + 0.8) {
+            {
+                let (sn, cs) = (-s.1).sin_cos();
+                let world = [s.2[0] * cs - s.2[1] * sn, s.2[0] * sn + s.2[1] * cs];
+                let d = [s.2[0] - c0[0], s.2[1] - c0[1]];
+                let (sa, ca) = (-th0).sin_cos();
+                let dw = [d[0] * ca - d[1] * sa, d[0] * sa + d[1] * ca];
+                println!(
+                    "  t {:6.3} table move {:8.1} {:8.1} um  world c {:8.1} {:8.1} um  v_rel {:7.1} {:7.1} mm/s  slide {:9.1} um {:?} contact {}",
+                    s.0 - start,
+                    dw[0] * 1e6,
+                    dw[1] * 1e6,
+                    world[0] * 1e6,
+                    world[1] * 1e6,
+                    s.3[0] * 1e3,
+                    s.3[1] * 1e3,
+                    s.6 * 1e6,
+                    s.5,
+                    s.4
+                );
+            }
+        }
+    }
     let mut k = 0;
     for e in out.log.iter() {
         match &e.event {

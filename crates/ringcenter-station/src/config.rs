@@ -193,6 +193,14 @@ pub struct CycleConfig {
     pub replan_while_waiting: bool,
     /// Table turn between those decisions, rad.
     pub replan_every: f64,
+    /// Aim a push on the turning table where the planar model of the part on it says its move
+    /// will point at the axis (`planning::table_slide`), not only by the lead angle. Off by
+    /// default: with it the moves land closer, but their leftover lies along the probe line,
+    /// where the next push's angle tends to come round before its model is made, and the push
+    /// waits a turn (1000 cycles of part 1 parked: median 7.3 -> 8.1 s, 3.70 -> 3.80 pushes;
+    /// docs/cycle.md, "The push's timing on the turning table").
+    #[serde(default)]
+    pub aim_by_turning_model: bool,
     /// Wait after a push before collecting data again, s (the part may still slide).
     pub settle: f64,
     /// Contact force that counts as a collision, N.
@@ -458,6 +466,7 @@ impl CycleConfig {
             slide_loop,
             replan_while_waiting: true,
             replan_every: 30f64.to_radians(),
+            aim_by_turning_model: false,
             settle: 0.2,
             collision_force: 2000.0,
             unplanned_contact_force: 20.0,

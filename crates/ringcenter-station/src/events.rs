@@ -198,6 +198,11 @@ pub struct PushPlanRecord {
     pub aim_off_axis: f64,
     /// The policy's rule that asked for this push.
     pub rule: Rule,
+    /// How far off the axis's direction the planar model of the part on the turning table
+    /// expects the part's move to point, rad, counter-clockwise (`planning::table_slide`; 0 on
+    /// a standing table). Logged, not yet aimed for: docs/cycle.md, "The push's timing".
+    #[serde(default)]
+    pub predicted_deflection: f64,
 }
 
 /// What a finished push did, as the controller measures it.

@@ -13,6 +13,7 @@
 //!   (eq. 6.3-6.15).
 //! - [`push_friction`]: the same estimate from one finite push of the cycle.
 //! - [`quantum`]: a heavy part's one-quantum push, designed on the reaction model.
+//! - [`table_slide`]: where a push on the turning table moves the part in the table's frame.
 //! - [`planner`]: all of the above composed into one push plan.
 //!
 //! Units are SI throughout (m, s, rad, N, kg); mm/min appears only in docs and tests.
@@ -27,6 +28,7 @@ pub mod quantum;
 pub mod reaction;
 pub mod servo_slide;
 pub mod spindle;
+pub mod table_slide;
 pub mod velocity;
 
 /// Standard gravity, m/s^2.

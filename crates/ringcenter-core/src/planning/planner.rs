@@ -7,16 +7,26 @@
 use super::compensation::{landing, Compensated, CompensationConfig};
 use super::push::{plan_push, MoveParams, PushPlan, PushRequest};
 use super::reaction::ReactionParams;
+use super::table_slide::{table_move, PartOnTable, TableMove};
 use super::velocity::{EnergyBalance, VelocityPlan};
 use super::{finite, positive, PlanningError};
 use crate::filter::Sos;
 use serde::Serialize;
+
+/// With `Planner::aim_by_model`, at most this many turns of the aim (each leaves about a tenth
+/// of the bend before it), stopping once the move is within `AIM_CONVERGED` (0.01 deg) of the
+/// axis's direction.
+const AIM_PASSES: usize = 4;
+const AIM_CONVERGED: f64 = 1.75e-4;
 
 /// The planner's fixed configuration for one part on one station.
 #[derive(Debug, Clone)]
 pub struct Planner {
     pub energy: EnergyBalance,
     pub moves: MoveParams,
+    /// Turn the aim until the planar model of the part on the turning table says the move
+    /// points at the axis ([`super::table_slide`]).
+    pub aim_by_model: bool,
     pub compensation: CompensationConfig,
     /// The planner's reaction model of the part (nominal values); `None` turns free-sliding
     /// compensation off.
@@ -59,6 +69,9 @@ pub struct FullPlan {
     /// Shaping lag added to the lead, s.
     pub shaping_lag: f64,
     pub push: PushPlan,
+    /// Where the push moves the part in the table's frame, by the planar model of the part on
+    /// the turning table (none on a standing table or without a reaction model).
+    pub table_move: TableMove,
 }
 
 impl Planner {
@@ -91,22 +104,42 @@ impl Planner {
         let push_velocity = compensation.map_or(velocity.velocity, |c| c.velocity);
         let shortening = (d - asked) + compensation.map_or(0.0, |c| c.shortening) - p;
         let shaping_lag = self.shaping.as_ref().map_or(0.0, |f| f.dc_group_delay());
-        let push = plan_push(
-            &PushRequest {
-                offset: d,
-                direction: input.direction,
-                radius: input.radius,
-                gap: input.gap,
-                theta_rate: input.theta_rate,
-                push_velocity,
-                start_velocity: input.start_velocity,
-                shortening,
-                extra_lag: shaping_lag,
-                free_slide: compensation.map_or(0.0, |c| c.shortening),
-            },
-            &self.moves,
-        )?;
-        Ok(FullPlan { velocity, compensation, shortening, shaping_lag, push })
+        let part = self.reaction.map(|r| PartOnTable {
+            hold: r.mu_static * super::G,
+            kinetic: r.mu_kinetic * super::G,
+            viscous: r.viscous / r.mass,
+            stiffness: r.stiffness / r.mass,
+            damping: r.damping / r.mass,
+        });
+        let mut request = PushRequest {
+            offset: d,
+            direction: input.direction,
+            radius: input.radius,
+            gap: input.gap,
+            theta_rate: input.theta_rate,
+            push_velocity,
+            start_velocity: input.start_velocity,
+            shortening,
+            extra_lag: shaping_lag,
+            free_slide: compensation.map_or(0.0, |c| c.shortening),
+            aim_offset: 0.0,
+        };
+        let mut push = plan_push(&request, &self.moves)?;
+        let bend = |push: &PushPlan, part: &PartOnTable| table_move(push, d, input.radius, input.theta_rate, input.start_velocity, part);
+        let mut moved = part.map_or(TableMove::NONE, |part| bend(&push, &part));
+        if let (true, Some(part)) = (self.aim_by_model, &part) {
+            // Leading by the model's bend more turns the move back toward the axis (the
+            // geometry changes a little with it: a few passes).
+            for _ in 0..AIM_PASSES {
+                if moved.angle.abs() <= AIM_CONVERGED {
+                    break;
+                }
+                request.aim_offset += moved.angle;
+                push = plan_push(&request, &self.moves)?;
+                moved = bend(&push, part);
+            }
+        }
+        Ok(FullPlan { velocity, compensation, shortening, shaping_lag, push, table_move: moved })
     }
 }
 
@@ -121,6 +154,7 @@ mod tests {
         Planner {
             energy: EnergyBalance { restitution: 0.85, mu_kinetic: p.mu_kinetic, part_mass: p.mass, slide_mass: None, max_velocity: 5.0 / 60.0 },
             moves: MoveParams::THESIS,
+            aim_by_model: false,
             compensation: CompensationConfig::ON,
             reaction: table.then_some(p),
             shaping: shaping.then(|| bandstop(3, 5.0, 40.0, 1000.0).unwrap()),

@@ -82,6 +82,9 @@ pub struct PushRequest {
     /// compensation's shortening; 0 without it): that motion, too, happens while the table
     /// turns, so the aim moves toward it.
     pub free_slide: f64,
+    /// Added to the lead angle, rad (its sign): the turn by which the planar model of the part
+    /// on the turning table ([`super::table_slide`]) corrects the aim; 0 for the lead alone.
+    pub aim_offset: f64,
 }
 
 /// A planned push: what the cycle commands and logs.
@@ -199,6 +202,7 @@ pub fn plan_push(req: &PushRequest, mv: &MoveParams) -> Result<PushPlan, Plannin
     let v0 = finite("start_velocity", req.start_velocity)?;
     let shortening = finite("shortening", req.shortening)?;
     let lag = non_negative("extra_lag", req.extra_lag)?;
+    let aim_offset = finite("aim_offset", req.aim_offset)?;
     // eq. 5.7-5.8: R > d guarantees R > d sin alpha for any lead.
     if d >= r {
         return Err(PlanningError::NoPart { offset: d, radius: r });
@@ -238,7 +242,7 @@ pub fn plan_push(req: &PushRequest, mv: &MoveParams) -> Result<PushPlan, Plannin
     };
     let g = |alpha: f64| {
         let (.., t_rough, t_pause, t_fine) = timing(alpha);
-        w * (t_rough + t_pause + t_fine - back.min(0.5 * t_fine) + lag)
+        w * (t_rough + t_pause + t_fine - back.min(0.5 * t_fine) + lag) + aim_offset
     };
     // Plain iteration: the map alpha -> w t7(alpha) has slope ~ w d sin(alpha) / v_rapid,
     // far below 1 for usual stations, so it converges in a few steps.

@@ -235,6 +235,7 @@ impl Cycle {
                 max_velocity: cfg.max_push_velocity.min(vmax),
             },
             moves: cfg.moves,
+            aim_by_model: cfg.aim_by_turning_model,
             compensation: if cfg.compensation { cfg.compensation_config } else { CompensationConfig::OFF },
             reaction: if cfg.compensation {
                 cfg.reaction.validate().map_err(|e| e.to_string())?;

@@ -33,6 +33,7 @@ impl Cycle {
             detour: p.kind.detour(),
             aim_off_axis: p.kind.beta(),
             rule: p.rule,
+            predicted_deflection: plan.table_move.angle,
         }
     }
 
