@@ -17,9 +17,10 @@
 //! World frame, as in [`super::push`]: the pusher face moves along the probe line (world +x,
 //! y = 0) toward -x; the table turns at `theta_rate` = dtheta/dt, a centre at world angle psi
 //! falls at that rate, so the table's surface at world point c moves at w (c_y, -c_x). The
-//! part is a rigid disc of radius R meeting the face with its outline; the contact is rigid
-//! and frictionless (the face may not pull; a contact that would pull lets go), and the part
-//! is stuck to the table until the face reaches it and again once its slip has died out.
+//! part is a rigid disc of radius R meeting the face with its outline through the contact's
+//! spring and damper along the normal (frictionless; the face may not pull), and it is stuck to
+//! the table until the contact's force exceeds static friction's hold, and again once its slip
+//! has died out.
 
 use super::push::PushPlan;
 use crate::motion::Trapezoid;
@@ -67,8 +68,8 @@ pub fn table_move(plan: &PushPlan, offset: f64, radius: f64, theta_rate: f64, st
     if offset <= 0.0 || w == 0.0 || !(part.kinetic > 0.0 && part.hold >= part.kinetic && part.stiffness > 0.0) {
         return none;
     }
-    // A tenth of the contact's natural period's radian, at most 0.2 ms: the result moves by
-    // less than 0.01 deg when it is halved.
+    // A tenth of the contact's 1 / omega_n, at most 0.2 ms: the result moves by less than
+    // 0.01 deg when it is halved.
     let h = (0.1 / part.stiffness.sqrt()).min(2e-4);
     let rough = Trapezoid::new(0.0, start_velocity, plan.rough_distance, plan.rapid_velocity, plan.accel);
     let fine = Trapezoid::new(0.0, 0.0, plan.fine_distance, plan.push_velocity, plan.accel);
@@ -84,6 +85,9 @@ pub fn table_move(plan: &PushPlan, offset: f64, radius: f64, theta_rate: f64, st
         }
     };
     let table_velocity = |c: [f64; 2]| [w * c[1], -w * c[0]];
+    // A held part turns exactly with the table (an Euler step would spiral it outward).
+    let (turn_sin, turn_cos) = (w * h).sin_cos();
+    let turn = |c: [f64; 2]| [c[0] * turn_cos + c[1] * turn_sin, -c[0] * turn_sin + c[1] * turn_cos];
     // Until contact the part turns with the table (a little before the rigid plan's contact,
     // so the compliant contact starts from no overlap).
     let t_start = (t_contact - 5e-3).max(0.0);
@@ -117,9 +121,8 @@ pub fn table_move(plan: &PushPlan, offset: f64, radius: f64, theta_rate: f64, st
                 if t > end {
                     break;
                 }
-                // Held: the part turns with the table.
-                u = tv;
-                c = [c[0] + h * u[0], c[1] + h * u[1]];
+                c = turn(c);
+                u = table_velocity(c);
                 continue;
             }
             stuck = false;
