@@ -1,7 +1,7 @@
 //! Experiments on the cycle's settings: `exp CYCLES SEED PART...` runs the batch of `ringcenter
 //! batch` with settings overridden from the environment (FINE_V mm/min, QTRAVEL um, Q0 um,
 //! FINE_BELOW um, STILL_BELOW um, RESPONSE_GAIN, COMP=0|1, EST=0|1, NORUNAWAY=1,
-//! SETTLE s, FORM_FIRST=0|1, REPLAN=0|1, AIM=0|1 (aim by the turning-table model),
+//! SETTLE s, FORM_FIRST=0|1, REPLAN=0|1, AIM=0|1 (aim by the turning-table model), MAXV mm/min (the push velocity cap),
 //! PARKED=1: the slide starts at the park position) and prints its table rows, for
 //! before/after figures, and the cycles that did not end truly centred; PHASES=1 adds the mean time per phase up to the verdict, and after it;
 //! LANDINGS=1 where the pushes land, by the offset before them.
@@ -67,6 +67,9 @@ fn main() {
             }
             if let Some(v) = env("REPLAN") {
                 c.replan_while_waiting = v != 0.0;
+            }
+            if let Some(v) = env("MAXV") {
+                c.max_push_velocity = v / 6e4;
             }
             if let Some(v) = env("AIM") {
                 c.aim_by_turning_model = v != 0.0;
