@@ -38,7 +38,7 @@ fn benches(c: &mut Criterion) {
 
     c.bench_function("full_push_plan", |b| b.iter(|| planner.plan(black_box(&input)).unwrap()));
     // Its planar turning-table model alone (a light part: the stiffest contact, the finest step).
-    let light_part = PartOnTable { hold: 0.15 * 9.80665, kinetic: 0.1125 * 9.80665, viscous: 100.0 / 18.9, stiffness: 1.2e6 / 0.77, damping: 1000.0 / 0.77 };
+    let light_part = PartOnTable::of(&ReactionParams { viscous: 100.0 * 0.77 / 18.9, ..ReactionParams::thesis(0.77) });
     let light_input = PlanInput { offset: 8e-3, radius: 0.062, theta_rate: 6.28, ..input };
     let light_plan = planner.plan(&light_input).unwrap().push;
     c.bench_function("turning_table_move_0_77kg_8mm", |b| b.iter(|| table_move(black_box(&light_plan), 8e-3, 0.062, 6.28, 0.0, &light_part)));

@@ -104,13 +104,7 @@ impl Planner {
         let push_velocity = compensation.map_or(velocity.velocity, |c| c.velocity);
         let shortening = (d - asked) + compensation.map_or(0.0, |c| c.shortening) - p;
         let shaping_lag = self.shaping.as_ref().map_or(0.0, |f| f.dc_group_delay());
-        let part = self.reaction.map(|r| PartOnTable {
-            hold: r.mu_static * super::G,
-            kinetic: r.mu_kinetic * super::G,
-            viscous: r.viscous / r.mass,
-            stiffness: r.stiffness / r.mass,
-            damping: r.damping / r.mass,
-        });
+        let part = self.reaction.as_ref().map(PartOnTable::of);
         let mut request = PushRequest {
             offset: d,
             direction: input.direction,

@@ -23,6 +23,8 @@
 //! has died out.
 
 use super::push::PushPlan;
+use super::reaction::ReactionParams;
+use super::G;
 use crate::motion::Trapezoid;
 use serde::Serialize;
 
@@ -54,6 +56,24 @@ pub struct PartOnTable {
     pub stiffness: f64,
     pub damping: f64,
 }
+
+impl PartOnTable {
+    /// The part of the planner's reaction model (its friction, viscous term and contact).
+    pub fn of(r: &ReactionParams) -> PartOnTable {
+        PartOnTable {
+            hold: r.mu_static * G,
+            kinetic: r.mu_kinetic * G,
+            viscous: r.viscous / r.mass,
+            stiffness: r.stiffness / r.mass,
+            damping: r.damping / r.mass,
+        }
+    }
+}
+
+/// The longest the model follows a part after the move's end, s: a free slide at 120 mm/s
+/// under mu_k 0.01 lasts 1.2 s; the bound keeps a part told an implausibly small friction from
+/// costing the planner minutes.
+const MAX_SLIDE: f64 = 5.0;
 
 /// The part's net move when `plan` is played on a part whose centre is `offset` from the axis,
 /// `radius` its outline, on a table turning at `theta_rate`. `start_velocity` is the slide's
@@ -99,7 +119,7 @@ pub fn table_move(plan: &PushPlan, offset: f64, radius: f64, theta_rate: f64, st
     // Bounded: the free slide after the move lasts at most the part's speed over mu_k g, and
     // the part never moves faster than the face's plateau plus the table's surface speed,
     // doubled by the impact.
-    let limit = end + 2.0 * (plan.rapid_velocity.max(plan.push_velocity) + w.abs() * (offset + radius)) / part.kinetic + 0.1;
+    let limit = end + (2.0 * (plan.rapid_velocity.max(plan.push_velocity) + w.abs() * (offset + radius)) / part.kinetic + 0.1).min(MAX_SLIDE);
     let mut stuck = true;
     while t < limit {
         t += h;
@@ -161,10 +181,11 @@ mod tests {
     /// k = 1200 N/mm, b = 1 N s/mm, k_v scaled to the mass).
     fn part() -> PartOnTable {
         let m = 0.77;
-        PartOnTable { hold: 0.15 * 9.80665, kinetic: 0.1125 * 9.80665, viscous: 100.0 * m / 18.9 / m, stiffness: 1.2e6 / m, damping: 1000.0 / m }
+        PartOnTable::of(&ReactionParams { viscous: 100.0 * m / 18.9, ..ReactionParams::thesis(m) })
     }
 
-    fn moved(offset: f64, rpm: f64) -> TableMove {
+    /// The plan of a 4000 mm/min push from `offset` on a 124 mm ring at `rpm`, and its move.
+    fn moved_as(offset: f64, rpm: f64, part: &PartOnTable) -> TableMove {
         let req = PushRequest {
             offset,
             direction: 0.0,
@@ -179,7 +200,11 @@ mod tests {
             aim_offset: 0.0,
         };
         let plan = plan_push(&req, &MoveParams { aim_fraction: 0.25, ..MoveParams::THESIS }).unwrap();
-        table_move(&plan, offset, 0.062, rpm * RPM, 0.0, &part())
+        table_move(&plan, offset, 0.062, rpm * RPM, 0.0, part)
+    }
+
+    fn moved(offset: f64, rpm: f64) -> TableMove {
+        moved_as(offset, rpm, &part())
     }
 
     #[test]
@@ -205,5 +230,13 @@ mod tests {
         let (cw, ccw) = (moved(8e-3, 60.0), moved(8e-3, -60.0));
         assert!((cw.angle + ccw.angle).abs() < 1e-3 * cw.angle.abs().max(1e-6), "{cw:?} {ccw:?}");
         assert!((cw.along - ccw.along).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_part_told_almost_no_friction_is_followed_a_bounded_time() {
+        let slippery = PartOnTable { hold: 1e-9, kinetic: 1e-9, viscous: 0.0, ..part() };
+        // Without the bound this would integrate for years of simulated time.
+        let m = moved_as(8e-3, 60.0, &slippery);
+        assert!(m.along.is_finite() && m.across.is_finite() && m.angle.is_finite(), "{m:?}");
     }
 }
