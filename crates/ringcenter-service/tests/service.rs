@@ -344,10 +344,13 @@ fn the_stream_and_the_snapshot_carry_the_learnt_form_after_the_first_full_turn()
     let mut ws = s.ws("");
     assert_eq!(ws.next()["type"], "snapshot");
     // A cycle with pushes well after its first full turn (virtual run: the full-turn model at
-    // 7.3 s, four pushes ending from 8.6 s): with the offset the seed draws the last push
-    // ended 0.35 s after it, and on a loaded machine the threaded modeller's later answer could
-    // leave no window after the form was learnt (1 run in 4 under a parallel batch).
-    let id = s.post("/api/cycles", r#"{"part": "thesis-part-1", "seed": 1, "offset_mm": 12.0, "direction_deg": 40.107}"#).1["id"].as_u64().unwrap();
+    // 7.65 s, four pushes ending from 8.6 s). A light part pushes on its first partial model, so
+    // the first full turn is one it turns without a push; most cycles centre on it, and one
+    // whose last push ended just after it could, on a loaded machine, get the threaded
+    // modeller's answer too late to leave a window after the form was learnt (1 run in 4
+    // under a parallel batch with a push 0.35 s after it; 3 in 6 with none after it once
+    // light parts pushed up to the slide's speed).
+    let id = s.post("/api/cycles", r#"{"part": "thesis-part-1", "seed": 2, "offset_mm": 18.0, "direction_deg": 40.107}"#).1["id"].as_u64().unwrap();
     let mut events: Vec<Value> = Vec::new();
     let mut forms: Vec<Value> = Vec::new();
     // Up to the first form message, then a second client: its snapshot holds the newest form.

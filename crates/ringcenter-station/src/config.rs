@@ -370,6 +370,15 @@ impl CycleConfig {
         let gains = Gains::for_part(part, &physics);
         // Centred within this, m (the station's 2.5 um).
         let tolerance = 2.5e-6;
+        // The 1-D jump after breakaway under a still pusher: 2 (F_s - F_k) / k; the twin's
+        // compliant slide and the turning table make it about twice that, and that twice is
+        // what must exceed the tolerance (it asked the single jump to, so 2-4 kg parts, whose
+        // true jumps reach 5-12 um at high friction, had no detour).
+        let min_move = {
+            let k = station.pusher.stiffness_n_per_mm * 1e3;
+            let jump = 2.0 * (mu - 0.75 * mu) * part.mass_kg * 9.80665 / k;
+            (2.0 * jump > tolerance).then_some(2.0 * jump)
+        };
         let mut estimator = EstimatorConfig::default();
         estimator.probe_line.offset = station.probe.line_offset_mm * 1e-3;
         estimator.capacity = 16384;
@@ -428,7 +437,16 @@ impl CycleConfig {
             spindle_override: None,
             moves: MoveParams { aim_fraction: 0.25, ..MoveParams::THESIS },
             restitution: gains.restitution,
-            max_push_velocity: 5.0 / 60.0,
+            // The thesis caps the energy balance at 5000 mm/min, its jump-in's speed, and
+            // splits a longer move; each push is bound to a turn, so a split costs one. A part
+            // every move size of which is reachable (no smallest move beyond the tolerance: up
+            // to about 2 kg here) pushes up to the slide's own speed, one push making about
+            // twice the move (light medians -0.8 s, docs/cycle.md). Heavier parts keep the
+            // thesis's cap: the heavy family's long pushes land less well at speed (the 70 kg
+            // ring and the bar slower) and one stopped mid-push slides farther past the axis;
+            // the 2-6 kg class was no better for it (297 of 300 ok either way) and one of its
+            // regression cycles reached the stalled endgame with it (sweep part 5114).
+            max_push_velocity: if min_move.is_some() { 5.0 / 60.0 } else { station.slide.max_velocity_mm_per_s * 1e-3 },
             fixed_velocity: None,
             adaptation: true,
             // Long pushes learn the part's response (actual over asked move, log-averaged with
@@ -473,15 +491,7 @@ impl CycleConfig {
             timeout: 60.0,
             max_pushes: 60,
             estop_on_push: None,
-            min_move: {
-                // The 1-D jump after breakaway under a still pusher: 2 (F_s - F_k) / k; the
-                // twin's compliant slide and the turning table make it about twice that, and
-                // that twice is what must exceed the tolerance (it asked the single jump to, so
-                // 2-4 kg parts, whose true jumps reach 5-12 um at high friction, had no detour).
-                let k = station.pusher.stiffness_n_per_mm * 1e3;
-                let jump = 2.0 * (mu - 0.75 * mu) * part.mass_kg * 9.80665 / k;
-                (2.0 * jump > tolerance).then_some(2.0 * jump)
-            },
+            min_move,
             detour_factor: 1.5,
             // The one-quantum push of the planner's model: its plateau's middle and its quantum as
             // the first guess (the model's quanta run 10-15 % short of the twin's, well inside
