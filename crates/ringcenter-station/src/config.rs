@@ -55,6 +55,10 @@ pub struct CycleConfig {
     /// With the form subtracted, a push below `full_revolution_below` waits for this arc
     /// only, rad.
     pub corrected_min_arc: f64,
+    /// On a partial turn of a form-corrected window, fit the centre with the part's radius
+    /// known from the newest full-turn model (`geometry::known_radius`): on a short arc the
+    /// three-parameter fit cannot tell the offset along the arc from the radius.
+    pub known_radius_fit: bool,
     /// The first push waits for a model over the whole first turn, which teaches the form map
     /// (issue 13, lever 2): on for the heavy family, off for light parts, which push on the
     /// first valid partial-turn model and learn the form on a later window's full turn (the
@@ -400,6 +404,10 @@ impl CycleConfig {
             full_revolution_below: 30e-6,
             learn_form: true,
             corrected_min_arc: std::f64::consts::PI,
+            // The centre of a partial turn at the radius a full turn measured: the windows
+            // after a push are valid on a quarter turn instead of a half where the form is
+            // known (docs/cycle.md, "The centre at a known radius").
+            known_radius_fit: true,
             form_turn_before_first_push: heavy,
             safety_gap_min: 20e-6,
             part_radius: part.radius_m(),

@@ -21,6 +21,7 @@ pub mod circle_estimator;
 pub mod correction;
 pub mod decidable;
 pub mod kalman;
+pub mod known_radius;
 pub mod limacon;
 mod linalg;
 pub mod prls;

@@ -21,7 +21,7 @@ mod plan;
 mod planning;
 pub mod plausibility;
 
-use modelling::ModelLink;
+use modelling::{ModelLink, RadiusPrior};
 pub use modelling::{Modeller, MODEL_HOLD_PERIODS, MODEL_STALL};
 use planning::{FrictionJob, FromPlan, PlanLink, ToPlan};
 
@@ -167,6 +167,8 @@ pub struct Cycle {
     /// move passed for one quantum, and the cycle timed out. On a few micrometres those models
     /// read moves of 1-2 um for a true 0.3.
     to_learn: Option<Judged>,
+    /// The part's radius from the newest valid full-turn model (`CycleConfig::known_radius_fit`).
+    radius_prior: Option<RadiusPrior>,
     /// What the policy remembers: pushes, quanta, crossings, the slip check's reference.
     memory: Memory,
     /// The last rule logged as `Decided` (cleared when a push starts).
@@ -286,6 +288,7 @@ impl Cycle {
             planned: None,
             awaiting_judgement: None,
             to_learn: None,
+            radius_prior: None,
             memory: Memory::new(&cfg),
             last_rule: None,
             stream_buffer: Vec::new(),
@@ -1250,7 +1253,9 @@ impl Cycle {
             };
             self.link.send_point(&s, r);
         }
-        self.link.request_fit(t, self.window.len());
+        // The part's radius is known for a form-corrected window (both from full turns).
+        let radius = self.radius_prior.filter(|_| self.window_corrected && self.cfg.known_radius_fit);
+        self.link.request_fit(t, self.window.len(), radius);
     }
 
     /// Take the modeller's answers: teach the form from a first full-turn model, publish each
@@ -1271,6 +1276,9 @@ impl Cycle {
                     (Self::outline_angle(&e, s.theta, s.r), s.r - along)
                 });
                 self.form.add_revolution(res);
+            }
+            if chosen.valid && e.covered() + 1e-9 >= TAU {
+                self.radius_prior = Some(RadiusPrior::of(&e));
             }
             if self.half_turn.is_none() && e.covered() + 1e-9 >= std::f64::consts::PI {
                 self.half_turn = Some(e);

@@ -15,6 +15,7 @@
 
 use super::planning::PushPlanner;
 use crate::events::Sample;
+use ringcenter_core::geometry::known_radius::KnownRadius;
 use ringcenter_core::geometry::roller::RollerTip;
 use ringcenter_core::geometry::validity::{Band, Decision as Validity, Validity as ValidityRule};
 use ringcenter_core::geometry::{AnyEstimator, Estimate, Estimator};
@@ -32,8 +33,36 @@ pub(super) enum ToModelKind {
     /// A point for the estimator: table angle and radius, form already subtracted, m.
     Point { theta: f64, r: f64 },
     /// Refit now. `window_len` is the servo's window length then (the points this model rests
-    /// on), `request` its number.
-    Fit { window_len: usize, request: u64 },
+    /// on), `request` its number; `radius` the part's radius if the cycle knows it.
+    Fit { window_len: usize, request: u64, radius: Option<RadiusPrior> },
+}
+
+/// The part's radius as a full-turn model measured it, for the windows after: on a partial
+/// turn of a form-corrected window the centre is fitted with it known
+/// ([`KnownRadius`]), where the limacon holds (offsets up to `max_offset`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct RadiusPrior {
+    /// The part's radius and its standard uncertainty, m.
+    pub radius: f64,
+    pub std: f64,
+    /// The limacon's error d^2 / (2 R) stays within a few hundredths of a micrometre up to
+    /// this offset, m.
+    pub max_offset: f64,
+}
+
+impl RadiusPrior {
+    /// The limacon's error allowed, m.
+    const LIMACON_ERROR: f64 = 0.02e-6;
+    /// The least uncertainty granted a measured radius, m: the form map's own error and the
+    /// probe's repeatability over a cycle are of this order.
+    const STD_FLOOR: f64 = 0.05e-6;
+
+    /// From a model over a full turn: its radius to the standard error of a mean over its
+    /// points.
+    pub fn of(e: &Estimate) -> RadiusPrior {
+        let std = (e.residual_rms / (e.points.max(1) as f64).sqrt()).max(Self::STD_FLOOR);
+        RadiusPrior { radius: e.radius, std, max_offset: (2.0 * e.radius * Self::LIMACON_ERROR).sqrt() }
+    }
 }
 
 /// The answer to one `Fit`.
@@ -74,6 +103,8 @@ pub(super) const FROM_MODEL_CAPACITY: usize = 256;
 pub struct Modeller {
     planner: PushPlanner,
     estimator: RollerTip<AnyEstimator>,
+    /// The same window's points, for a centre at a known radius.
+    known: KnownRadius,
     validity: ValidityRule,
     generation: u32,
     input: rtrb::Consumer<ToModel>,
@@ -90,7 +121,7 @@ impl Modeller {
         input: rtrb::Consumer<ToModel>,
         output: rtrb::Producer<FromModel>,
     ) -> Modeller {
-        Modeller { planner, estimator, validity, generation: 0, input, output, lost_answers: 0 }
+        Modeller { planner, estimator, known: KnownRadius::default(), validity, generation: 0, input, output, lost_answers: 0 }
     }
 
     /// Work through every model request waiting; returns the number of fits made.
@@ -100,16 +131,20 @@ impl Modeller {
             if msg.generation != self.generation {
                 self.generation = msg.generation;
                 self.estimator.reset();
+                self.known.reset();
             }
             match msg.kind {
                 ToModelKind::Point { theta, r } => {
                     // A full buffer or a non-finite point: the sample is dropped and the model
                     // carries on with what it has; a cycle that long has timed out anyway.
                     let _ = self.estimator.push(theta, r);
+                    // Readings plus the roller's radius lie on the circle of R + R_tip.
+                    self.known.push(theta, r + self.estimator.radius);
                 }
-                ToModelKind::Fit { window_len, request } => {
+                ToModelKind::Fit { window_len, request, radius } => {
                     fits += 1;
-                    let model = self.estimator.estimate().ok().map(|e| {
+                    let (known, rt) = (&self.known, self.estimator.radius);
+                    let model = self.estimator.estimate().ok().map(|e| radius.and_then(|p| at_known_radius(&e, known, rt, &p)).unwrap_or(e)).map(|e| {
                         let (sem, covariance) = self.validity.both(&e);
                         let chosen = match self.validity.band {
                             Band::Sem => sem,
@@ -143,6 +178,18 @@ impl Modeller {
     }
 }
 
+/// The centre of a partial-turn model `e` refitted on the same points (`known`, fed the roller
+/// centre's radius: readings plus `roller`) at the part's known radius, if it is the surer of
+/// the two and the limacon holds at its offset. A full turn keeps the three-parameter fit: it
+/// needs no prior, and the verdict rests on it alone.
+fn at_known_radius(e: &Estimate, known: &KnownRadius, roller: f64, prior: &RadiusPrior) -> Option<Estimate> {
+    if e.covered() + 1e-9 >= std::f64::consts::TAU {
+        return None;
+    }
+    let k = known.estimate(prior.radius + roller, prior.std, e.span)?;
+    (k.offset <= prior.max_offset && k.offset_std < e.offset_std).then_some(Estimate { radius: prior.radius, points: e.points, ..k })
+}
+
 /// The servo's ends of the two rings and what it knows of the modeller's progress.
 pub(super) struct ModelLink {
     pub to_model: rtrb::Producer<ToModel>,
@@ -167,8 +214,8 @@ impl ModelLink {
     }
 
     /// Ask for a fit; false if the ring had no room (the request is lost and counted).
-    pub fn request_fit(&mut self, t: f64, window_len: usize) -> bool {
-        let msg = ToModel { generation: self.generation, kind: ToModelKind::Fit { window_len, request: self.requested + 1 } };
+    pub fn request_fit(&mut self, t: f64, window_len: usize, radius: Option<RadiusPrior>) -> bool {
+        let msg = ToModel { generation: self.generation, kind: ToModelKind::Fit { window_len, request: self.requested + 1, radius } };
         if self.to_model.push(msg).is_err() {
             self.dropped += 1;
             return false;
@@ -193,4 +240,62 @@ pub(super) fn channel(estimator: RollerTip<AnyEstimator>, validity: ValidityRule
     let (output, from_model) = rtrb::RingBuffer::new(FROM_MODEL_CAPACITY);
     let link = ModelLink { to_model, from_model, generation: 0, requested: 0, answered: 0, waiting_since: None, dropped: 0 };
     (link, Modeller::new(planner, estimator, validity, input, output))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ringcenter_core::geometry::{EstimatorConfig, Method};
+
+    /// A roller of radius `rt` on a ring of radius `r` centred at `c`: the reading at `theta`
+    /// (the roller's lowest point, its centre on the circle of radius r + rt).
+    fn reading(r: f64, rt: f64, c: [f64; 2], theta: f64) -> f64 {
+        let (d, phi) = (c[0].hypot(c[1]), c[1].atan2(c[0]));
+        let rr = r + rt;
+        d * (theta - phi).cos() + (rr * rr - (d * (theta - phi).sin()).powi(2)).sqrt() - rt
+    }
+
+    fn fed(points: &[[f64; 2]], rt: f64) -> (RollerTip<AnyEstimator>, KnownRadius) {
+        let mut est = RollerTip::new(Method::Taubin.build(&EstimatorConfig::default()).unwrap(), rt);
+        let mut known = KnownRadius::default();
+        for p in points {
+            est.push(p[0], p[1]).unwrap();
+            known.push(p[0], p[1] + rt);
+        }
+        (est, known)
+    }
+
+    #[test]
+    fn a_partial_turn_is_fitted_at_the_known_radius_and_a_full_turn_is_not() {
+        // Part 1's ring (61.94 mm, the 3.75 mm roller) 2.7 um off, read with 0.4 um of noise
+        // over 100 deg: the window after a small push.
+        let (r, rt, c) = (0.06194, 3.75e-3, [2.2e-6, -1.6e-6]);
+        let noise = |k: usize| 0.4e-6 * (((k as f64 * 12.9898).sin() * 43758.5453).fract().abs() * 2.0 - 1.0);
+        let arc: Vec<[f64; 2]> =
+            (0..50).map(|k| 1.0 + (2.0 * k as f64).to_radians()).enumerate().map(|(k, th)| [th, reading(r, rt, c, th) + noise(k)]).collect();
+        let (est, known) = fed(&arc, rt);
+        let e = est.estimate().unwrap();
+        let prior = RadiusPrior { radius: r, std: 0.05e-6, max_offset: (2.0 * r * 0.02e-6f64).sqrt() };
+        let k = at_known_radius(&e, &known, rt, &prior).expect("a partial turn at a known radius");
+        assert!(k.offset_std * 2.0 < e.offset_std, "known {:.3e} against {:.3e}", k.offset_std, e.offset_std);
+        assert_eq!((k.radius, k.points, k.span), (r, e.points, e.span));
+        let err = (k.cx() - c[0]).hypot(k.cy() - c[1]);
+        assert!(err < 3.0 * k.offset_std.max(k.offset * k.direction_std), "{err:e} off, {:.3e} std", k.offset_std);
+        // Beyond the limacon's reach (here a prior allowing 1 um) the three-parameter fit stays.
+        assert!(at_known_radius(&e, &known, rt, &RadiusPrior { max_offset: 1e-6, ..prior }).is_none());
+        // A full turn needs no prior.
+        let turn: Vec<[f64; 2]> = (0..180).map(|k| (2.0 * k as f64).to_radians()).map(|th| [th, reading(r, rt, c, th)]).collect();
+        let (est, known) = fed(&turn, rt);
+        assert!(at_known_radius(&est.estimate().unwrap(), &known, rt, &prior).is_none());
+    }
+
+    #[test]
+    fn the_prior_is_the_full_turn_radius_to_its_standard_error() {
+        let e = Estimate { offset: 1e-6, direction: 0.0, radius: 0.062, offset_std: 0.1e-6, direction_std: 0.1, residual_rms: 0.8e-6, points: 64, span: 6.2 };
+        let p = RadiusPrior::of(&e);
+        assert!((p.std - 0.1e-6).abs() < 1e-15 && p.radius == 0.062);
+        // 0.02 um of limacon error at 50 um off a 62 mm ring.
+        assert!((p.max_offset - 49.8e-6).abs() < 0.1e-6, "{:e}", p.max_offset);
+        assert_eq!(RadiusPrior::of(&Estimate { residual_rms: 0.0, ..e }).std, RadiusPrior::STD_FLOOR);
+    }
 }
