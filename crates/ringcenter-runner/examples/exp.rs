@@ -1,6 +1,6 @@
 //! Experiments on the cycle's settings: `exp CYCLES SEED PART...` runs the batch of `ringcenter
 //! batch` with settings overridden from the environment (FINE_V mm/min, QTRAVEL um, Q0 um,
-//! FINE_BELOW um, STILL_BELOW um, RESPONSE_GAIN, COMP=0|1, EST=0|1, NORUNAWAY=1,
+//! FINE_BELOW um, STILL_BELOW um, RESPONSE_GAIN, LEARN_BELOW um (the pushes that teach P), CMIN deg (corrected_min_arc), KNOWN=0|1 (known_radius_fit), COMP=0|1, EST=0|1, NORUNAWAY=1,
 //! SETTLE s, FORM_FIRST=0|1, REPLAN=0|1, AIM=0|1 (aim by the turning-table model), MAXV mm/min (the push velocity cap),
 //! PARKED=1: the slide starts at the park position) and prints its table rows, for
 //! before/after figures, and the cycles that did not end truly centred; PHASES=1 adds the mean time per phase up to the verdict, and after it;
@@ -58,6 +58,15 @@ fn main() {
             }
             if env("NORUNAWAY").is_some() {
                 c.runaway_growth = f64::INFINITY;
+            }
+            if let Some(a) = env("CMIN") {
+                c.corrected_min_arc = a.to_radians();
+            }
+            if let Some(v) = env("KNOWN") {
+                c.known_radius_fit = v != 0.0;
+            }
+            if let Some(b) = env("LEARN_BELOW") {
+                c.adaptation_config.learn_below = b * 1e-6;
             }
             if let Some(g) = env("RESPONSE_GAIN") {
                 c.adaptation_config.response_gain = g;

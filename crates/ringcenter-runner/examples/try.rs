@@ -143,6 +143,7 @@ fn main() {
                     valid
                 )
             }
+            Event::Decided { rule } if verbose => println!("{:6.2}   decided {}", e.t, rule.name()),
             Event::Fault(f) => println!("{:6.2} fault {:?}", e.t, f),
             Event::Centred { offset, .. } => println!("{:6.2} centred est {:.2} um", e.t, offset * 1e6),
             _ => {}
