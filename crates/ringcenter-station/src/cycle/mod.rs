@@ -249,7 +249,7 @@ impl Cycle {
         };
         let servo_shaping = planner.shaping.clone();
         let (plans, push_planner) = planning::channel(&cfg, &info, planner, shaping.map_or(0.0, |(_, v)| v));
-        let (link, modeller) = modelling::channel(estimator, cfg.validity, push_planner);
+        let (link, modeller) = modelling::channel(estimator, cfg.estimator.probe_line, cfg.validity, push_planner);
         let spindle = SpindleRule {
             mu_static: cfg.mu_static,
             safety_factor: cfg.spindle_safety_factor,

@@ -18,7 +18,7 @@ use crate::events::Sample;
 use ringcenter_core::geometry::known_radius::KnownRadius;
 use ringcenter_core::geometry::roller::RollerTip;
 use ringcenter_core::geometry::validity::{Band, Decision as Validity, Validity as ValidityRule};
-use ringcenter_core::geometry::{AnyEstimator, Estimate, Estimator};
+use ringcenter_core::geometry::{AnyEstimator, Estimate, Estimator, ProbeLine};
 
 /// Messages from the servo, in acquisition order. A message of a newer window generation
 /// than the modeller's starts a new window (the push before it moved the part).
@@ -103,8 +103,10 @@ pub(super) const FROM_MODEL_CAPACITY: usize = 256;
 pub struct Modeller {
     planner: PushPlanner,
     estimator: RollerTip<AnyEstimator>,
-    /// The same window's points, for a centre at a known radius.
+    /// The same window's points about the spindle axis (the roller's centre where the probe
+    /// line meets it), for a centre at a known radius.
     known: KnownRadius,
+    probe_line: ProbeLine,
     validity: ValidityRule,
     generation: u32,
     input: rtrb::Consumer<ToModel>,
@@ -117,11 +119,12 @@ impl Modeller {
     pub(super) fn new(
         planner: PushPlanner,
         estimator: RollerTip<AnyEstimator>,
+        probe_line: ProbeLine,
         validity: ValidityRule,
         input: rtrb::Consumer<ToModel>,
         output: rtrb::Producer<FromModel>,
     ) -> Modeller {
-        Modeller { planner, estimator, known: KnownRadius::default(), validity, generation: 0, input, output, lost_answers: 0 }
+        Modeller { planner, estimator, known: KnownRadius::default(), probe_line, validity, generation: 0, input, output, lost_answers: 0 }
     }
 
     /// Work through every model request waiting; returns the number of fits made.
@@ -138,8 +141,10 @@ impl Modeller {
                     // A full buffer or a non-finite point: the sample is dropped and the model
                     // carries on with what it has; a cycle that long has timed out anyway.
                     let _ = self.estimator.push(theta, r);
-                    // Readings plus the roller's radius lie on the circle of R + R_tip.
-                    self.known.push(theta, r + self.estimator.radius);
+                    // Readings plus the roller's radius lie on the circle of R + R_tip, at the
+                    // contact's polar angle and distance about the axis.
+                    let (angle, rho) = self.probe_line.polar(theta, r + self.estimator.radius);
+                    self.known.push(angle, rho);
                 }
                 ToModelKind::Fit { window_len, request, radius } => {
                     fits += 1;
@@ -179,8 +184,8 @@ impl Modeller {
 }
 
 /// The centre of a partial-turn model `e` refitted on the same points (`known`, fed the roller
-/// centre's radius: readings plus `roller`) at the part's known radius, if it is the surer of
-/// the two and the limacon holds at its offset. A full turn keeps the three-parameter fit: it
+/// centre's polar position about the axis: readings plus `roller` along the probe line) at the
+/// part's known radius, if it is the surer of the two and the limacon holds at its offset. A full turn keeps the three-parameter fit: it
 /// needs no prior, and the verdict rests on it alone.
 fn at_known_radius(e: &Estimate, known: &KnownRadius, roller: f64, prior: &RadiusPrior) -> Option<Estimate> {
     if e.covered() + 1e-9 >= std::f64::consts::TAU {
@@ -235,11 +240,11 @@ impl ModelLink {
 }
 
 /// The two rings of one cycle: the servo's link and the modeller (with the planner).
-pub(super) fn channel(estimator: RollerTip<AnyEstimator>, validity: ValidityRule, planner: PushPlanner) -> (ModelLink, Modeller) {
+pub(super) fn channel(estimator: RollerTip<AnyEstimator>, probe_line: ProbeLine, validity: ValidityRule, planner: PushPlanner) -> (ModelLink, Modeller) {
     let (to_model, input) = rtrb::RingBuffer::new(TO_MODEL_CAPACITY);
     let (output, from_model) = rtrb::RingBuffer::new(FROM_MODEL_CAPACITY);
     let link = ModelLink { to_model, from_model, generation: 0, requested: 0, answered: 0, waiting_since: None, dropped: 0 };
-    (link, Modeller::new(planner, estimator, validity, input, output))
+    (link, Modeller::new(planner, estimator, probe_line, validity, input, output))
 }
 
 #[cfg(test)]
@@ -255,14 +260,47 @@ mod tests {
         d * (theta - phi).cos() + (rr * rr - (d * (theta - phi).sin()).powi(2)).sqrt() - rt
     }
 
-    fn fed(points: &[[f64; 2]], rt: f64) -> (RollerTip<AnyEstimator>, KnownRadius) {
-        let mut est = RollerTip::new(Method::Taubin.build(&EstimatorConfig::default()).unwrap(), rt);
+    /// A small deterministic reading noise, uniform in +-0.4 um.
+    fn noise(k: usize) -> f64 {
+        0.4e-6 * (((k as f64 * 12.9898).sin() * 43758.5453).fract().abs() * 2.0 - 1.0)
+    }
+
+    fn fed(points: &[[f64; 2]], rt: f64, line: ProbeLine) -> (RollerTip<AnyEstimator>, KnownRadius) {
+        let cfg = EstimatorConfig { probe_line: line, ..EstimatorConfig::default() };
+        let mut est = RollerTip::new(Method::Taubin.build(&cfg).unwrap(), rt);
         let mut known = KnownRadius::default();
         for p in points {
             est.push(p[0], p[1]).unwrap();
-            known.push(p[0], p[1] + rt);
+            let (angle, rho) = line.polar(p[0], p[1] + rt);
+            known.push(angle, rho);
         }
         (est, known)
+    }
+
+    #[test]
+    fn a_probe_line_beside_the_axis_is_fitted_about_the_axis() {
+        // The line 2 mm beside the axis: the roller's centre at t u + h v on the circle of
+        // R + R_tip about c, read as t - R_tip.
+        let (r, rt, h, c) = (0.06194, 3.75e-3, 2e-3, [2.2e-6, -1.6e-6]);
+        let line = ProbeLine { offset: h };
+        let read = |th: f64| {
+            let (s, co) = th.sin_cos();
+            let (u, v) = ([co, s], [-s, co]);
+            let p = [h * v[0] - c[0], h * v[1] - c[1]];
+            let b = p[0] * u[0] + p[1] * u[1];
+            let q = p[0] * p[0] + p[1] * p[1] - (r + rt) * (r + rt);
+            -b + (b * b - q).sqrt() - rt
+        };
+        let exact: Vec<[f64; 2]> = (0..50).map(|k| 1.0 + (2.0 * k as f64).to_radians()).map(|th| [th, read(th)]).collect();
+        let (est, known) = fed(&exact, rt, line);
+        let k = known.estimate(r + rt, 0.0, est.span()).unwrap();
+        assert!((k.cx() - c[0]).hypot(k.cy() - c[1]) < 1e-10, "{k:?}");
+        // With the reading's noise it is the surer fit, and it holds the centre.
+        let noisy: Vec<[f64; 2]> = exact.iter().enumerate().map(|(i, p)| [p[0], p[1] + noise(i)]).collect();
+        let (est, known) = fed(&noisy, rt, line);
+        let prior = RadiusPrior { radius: r, std: 0.05e-6, max_offset: 50e-6 };
+        let k = at_known_radius(&est.estimate().unwrap(), &known, rt, &prior).expect("a partial turn at a known radius");
+        assert!((k.cx() - c[0]).hypot(k.cy() - c[1]) < 3.0 * k.offset_std.max(k.offset * k.direction_std), "{k:?}");
     }
 
     #[test]
@@ -270,10 +308,9 @@ mod tests {
         // Part 1's ring (61.94 mm, the 3.75 mm roller) 2.7 um off, read with 0.4 um of noise
         // over 100 deg: the window after a small push.
         let (r, rt, c) = (0.06194, 3.75e-3, [2.2e-6, -1.6e-6]);
-        let noise = |k: usize| 0.4e-6 * (((k as f64 * 12.9898).sin() * 43758.5453).fract().abs() * 2.0 - 1.0);
         let arc: Vec<[f64; 2]> =
             (0..50).map(|k| 1.0 + (2.0 * k as f64).to_radians()).enumerate().map(|(k, th)| [th, reading(r, rt, c, th) + noise(k)]).collect();
-        let (est, known) = fed(&arc, rt);
+        let (est, known) = fed(&arc, rt, ProbeLine::default());
         let e = est.estimate().unwrap();
         let prior = RadiusPrior { radius: r, std: 0.05e-6, max_offset: (2.0 * r * 0.02e-6f64).sqrt() };
         let k = at_known_radius(&e, &known, rt, &prior).expect("a partial turn at a known radius");
@@ -285,7 +322,7 @@ mod tests {
         assert!(at_known_radius(&e, &known, rt, &RadiusPrior { max_offset: 1e-6, ..prior }).is_none());
         // A full turn needs no prior.
         let turn: Vec<[f64; 2]> = (0..180).map(|k| (2.0 * k as f64).to_radians()).map(|th| [th, reading(r, rt, c, th)]).collect();
-        let (est, known) = fed(&turn, rt);
+        let (est, known) = fed(&turn, rt, ProbeLine::default());
         assert!(at_known_radius(&est.estimate().unwrap(), &known, rt, &prior).is_none());
     }
 
