@@ -185,8 +185,9 @@ impl Modeller {
 
 /// The centre of a partial-turn model `e` refitted on the same points (`known`, fed the roller
 /// centre's polar position about the axis: readings plus `roller` along the probe line) at the
-/// part's known radius, if it is the surer of the two and the limacon holds at its offset. A full turn keeps the three-parameter fit: it
-/// needs no prior, and the verdict rests on it alone.
+/// part's known radius, if it is the surer of the two and the limacon holds at its offset. A
+/// full turn keeps the three-parameter fit: it needs no prior, and the verdict rests on it
+/// alone.
 fn at_known_radius(e: &Estimate, known: &KnownRadius, roller: f64, prior: &RadiusPrior) -> Option<Estimate> {
     if e.covered() + 1e-9 >= std::f64::consts::TAU {
         return None;
