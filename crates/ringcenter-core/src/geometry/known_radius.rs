@@ -105,11 +105,11 @@ impl KnownRadius {
 mod tests {
     use super::*;
     use crate::geometry::limacon::fit;
+    use crate::planning::push::surface_on_line;
 
     /// Readings of a circle (radius r, centre c) on a line through the axis at angle theta.
     fn reading(r: f64, c: [f64; 2], theta: f64) -> f64 {
-        let (d, phi) = (c[0].hypot(c[1]), c[1].atan2(c[0]));
-        d * (theta - phi).cos() + (r * r - (d * (theta - phi).sin()).powi(2)).sqrt()
+        surface_on_line(c[0].hypot(c[1]), r, c[1].atan2(c[0]) - theta)
     }
 
     /// A small deterministic noise, uniform in [-a, a].

@@ -252,13 +252,12 @@ pub(super) fn channel(estimator: RollerTip<AnyEstimator>, probe_line: ProbeLine,
 mod tests {
     use super::*;
     use ringcenter_core::geometry::{EstimatorConfig, Method};
+    use ringcenter_core::planning::push::surface_on_line;
 
     /// A roller of radius `rt` on a ring of radius `r` centred at `c`: the reading at `theta`
     /// (the roller's lowest point, its centre on the circle of radius r + rt).
     fn reading(r: f64, rt: f64, c: [f64; 2], theta: f64) -> f64 {
-        let (d, phi) = (c[0].hypot(c[1]), c[1].atan2(c[0]));
-        let rr = r + rt;
-        d * (theta - phi).cos() + (rr * rr - (d * (theta - phi).sin()).powi(2)).sqrt() - rt
+        surface_on_line(c[0].hypot(c[1]), r + rt, c[1].atan2(c[0]) - theta) - rt
     }
 
     /// A small deterministic reading noise, uniform in +-0.4 um.
