@@ -1,10 +1,11 @@
 //! Experiments on the cycle's settings: `exp CYCLES SEED PART...` runs the batch of `ringcenter
 //! batch` with settings overridden from the environment (FINE_V mm/min, QTRAVEL um, Q0 um,
-//! FINE_BELOW um, STILL_BELOW um, RESPONSE_GAIN, LEARN_BELOW um (the pushes that teach P), CMIN deg (corrected_min_arc), KNOWN=0|1 (known_radius_fit), COMP=0|1, EST=0|1, NORUNAWAY=1,
+//! FINE_BELOW um, STILL_BELOW um, RESPONSE_GAIN, LEARN_BELOW um (the pushes that teach P), SHORTEN_BELOW um (the pushes that may make P negative), CMIN deg (corrected_min_arc), KNOWN=0|1 (known_radius_fit), COMP=0|1, EST=0|1, NORUNAWAY=1,
 //! SETTLE s, FORM_FIRST=0|1, REPLAN=0|1, AIM=0|1 (aim by the turning-table model), MAXV mm/min (the push velocity cap),
 //! PARKED=1: the slide starts at the park position) and prints its table rows, for
 //! before/after figures, and the cycles that did not end truly centred; PHASES=1 adds the mean time per phase up to the verdict, and after it;
-//! LANDINGS=1 where the pushes land, by the offset before them.
+//! LANDINGS=1 where the pushes land, by the offset before them; SMALL=1 the cycles by how many
+//! pushes they made from under 5 um (true), with their median and p95 times.
 use rayon::prelude::*;
 use ringcenter_presets::{load_part, load_station};
 use ringcenter_runner::batch::{cycle_seed, summarise};
@@ -67,6 +68,9 @@ fn main() {
             }
             if let Some(b) = env("LEARN_BELOW") {
                 c.adaptation_config.learn_below = b * 1e-6;
+            }
+            if let Some(b) = env("SHORTEN_BELOW") {
+                c.adaptation_config.shorten_below = b * 1e-6;
             }
             if let Some(g) = env("RESPONSE_GAIN") {
                 c.adaptation_config.response_gain = g;
@@ -200,6 +204,28 @@ fn main() {
                     mean(&|b| b.0),
                     mean(&|b| b.1),
                     mean(&|b| (b.0 - b.1).abs())
+                );
+            }
+        }
+        if std::env::var("SMALL").is_ok() {
+            // Cycles by their number of pushes from under 5 um (true), with their median time.
+            let mut by: BTreeMap<usize, Vec<f64>> = BTreeMap::new();
+            let mut many = Vec::new();
+            for (k, o) in outs.iter().enumerate() {
+                let n = o.pushes.iter().filter(|p| p.before[0].hypot(p.before[1]) < 5e-6).count();
+                by.entry(n).or_default().push(o.result.cycle_time);
+                if n >= 3 {
+                    many.push(k);
+                }
+            }
+            println!("    cycles with 3 or more: {:?}", &many[..many.len().min(12)]);
+            for (n, mut t) in by {
+                t.sort_by(|a, b| a.total_cmp(b));
+                println!(
+                    "    {n} pushes from under 5 um: {:4} cycles, median {:.1} s, p95 {:.1} s",
+                    t.len(),
+                    t[t.len() / 2],
+                    t[(t.len() * 95 / 100).min(t.len() - 1)]
                 );
             }
         }

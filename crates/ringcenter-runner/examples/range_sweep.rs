@@ -3,7 +3,8 @@
 //! mass 0.5-70 kg, OD 60-400 mm, true mu_s 0.10-0.25 with the controller told 0.15, form up to 10
 //! um at 2-10 UPR) and prints the verdicts, false accepts, times by mass decade and every cycle
 //! that did not end ok. `MASS_KG=LO,HI` draws the masses log-uniform in LO-HI kg instead (the
-//! rest of each draw unchanged), to study one class of parts.
+//! rest of each draw unchanged), to study one class of parts; SHORTEN_BELOW=UM overrides the
+//! adaptation's `shorten_below` (before/after figures of its setting).
 use rayon::prelude::*;
 use ringcenter_presets::load_station;
 use ringcenter_runner::run::run_cycle;
@@ -35,6 +36,9 @@ fn main() {
                 spec.part.mass_kg = lo * (hi / lo).powf(f);
                 spec.part.description = format!("{} (mass {:.2} kg)", spec.part.description, spec.part.mass_kg);
                 spec.config = ringcenter_station::CycleConfig::new(&station, &spec.part);
+            }
+            if let Some(b) = std::env::var("SHORTEN_BELOW").ok().and_then(|s| s.parse::<f64>().ok()) {
+                spec.config.adaptation_config.shorten_below = b * 1e-6;
             }
             let out = run_cycle(&spec);
             (seed, spec, out)

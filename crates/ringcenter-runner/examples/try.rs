@@ -1,7 +1,7 @@
 //! One cycle push by push with the truth: `try PART OFFSET_MM SEED [DIR]`, or `try PART kN
 //! [BATCH_SEED]` for cycle N of `ringcenter batch --seed BATCH_SEED` (default 1000; VERBOSE=1
 //! adds the plan, the push outcome and the adaptation events; PARKED=1 starts the slide parked); `try sweep-SEED` runs the
-//! design-range sweep's cycle SEED. TRACE=N prints the twin's truth through push N.
+//! design-range sweep's cycle SEED (MASS_KG=LO,HI and SHORTEN_BELOW=UM as `range_sweep`). TRACE=N prints the twin's truth through push N.
 use ringcenter_presets::*;
 use ringcenter_runner::run::*;
 use ringcenter_station::*;
@@ -32,7 +32,23 @@ fn main() {
     let station = load_station("thesis-prototype").unwrap();
     let config = CycleConfig::new(&station, &part);
     let spec = match sweep_seed {
-        Some(s) => ringcenter_runner::sweep::spec(&station, s),
+        Some(s) => {
+            let mut spec = ringcenter_runner::sweep::spec(&station, s);
+            // MASS_KG=LO,HI: the draw's mass mapped onto LO-HI kg, as `range_sweep` does.
+            if let Some((lo, hi)) = std::env::var("MASS_KG").ok().and_then(|v| {
+                let (lo, hi) = v.split_once(',')?;
+                Some((lo.trim().parse::<f64>().ok()?, hi.trim().parse::<f64>().ok()?))
+            }) {
+                let f = (spec.part.mass_kg / ringcenter_runner::sweep::MASS_KG.0).ln()
+                    / (ringcenter_runner::sweep::MASS_KG.1 / ringcenter_runner::sweep::MASS_KG.0).ln();
+                spec.part.mass_kg = lo * (hi / lo).powf(f);
+                spec.config = CycleConfig::new(&station, &spec.part);
+            }
+            if let Some(b) = std::env::var("SHORTEN_BELOW").ok().and_then(|s| s.parse::<f64>().ok()) {
+                spec.config.adaptation_config.shorten_below = b * 1e-6;
+            }
+            spec
+        }
         None => {
             // PARKED=1: the slide starts at the part's park position, as `batch --start-parked`.
             let station = if std::env::var("PARKED").is_ok() { parked(&station, &part, &config) } else { station };

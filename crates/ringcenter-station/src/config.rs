@@ -462,9 +462,16 @@ impl CycleConfig {
             // ring at mu_s 0.10 moved twice as far as asked, and the live friction estimate read
             // 0.16-0.21 for it); with it that ring went from 26 to 30 of 30 cycles ok, at 1-2 s
             // more median on the other heavy parts (docs/cycle.md).
+            // Pushes asked more than 30 um may take the running offset P down only to zero: a
+            // light part's push of 40-60 um, at 190-250 mm/min, slides past its aim by the
+            // breakaway jump the planner's model lacks (1.5-7.5 um), an error of its speed and
+            // not a constant offset, and the negative P it taught made the 3 um push after it
+            // stop short and stall (docs/cycle.md, "A push's overshoot no longer shortens the
+            // smallest pushes").
             adaptation_config: AdaptationConfig {
                 max_abs: 200e-6,
                 learn_below: 300e-6,
+                shorten_below: 30e-6,
                 max_step_fraction: 0.5,
                 response_gain: 0.5,
                 ..AdaptationConfig::THESIS

@@ -36,6 +36,11 @@ pub struct AdaptationConfig {
     /// One update changes P by at most this fraction of the push's commanded move (thesis:
     /// unbounded).
     pub max_step_fraction: f64,
+    /// A push that commanded more than this move may take P down only as far as zero, m
+    /// (thesis: every push may): its overshoot is its own free slide, which grows with its
+    /// speed and says nothing of the short, slow pushes after it, so it can undo a lengthening
+    /// (a miss's gap) but not shorten the pushes that follow.
+    pub shorten_below: f64,
     /// Weight of the newest long push in the response estimate (0: never learn it).
     pub response_gain: f64,
     /// Bounds of the response, actual over asked move.
@@ -51,6 +56,7 @@ impl AdaptationConfig {
         external_move: 50e-6,
         learn_below: f64::INFINITY,
         max_step_fraction: f64::INFINITY,
+        shorten_below: f64::INFINITY,
         response_gain: 0.0,
         response_min: 0.5,
         response_max: 2.0,
@@ -127,6 +133,9 @@ impl Adaptation {
         }
         if config.learn_below.is_nan() || config.learn_below <= 0.0 {
             return Err(PlanningError::OutOfRange { name: "learn_below", value: config.learn_below, min: 0.0, max: f64::INFINITY });
+        }
+        if config.shorten_below.is_nan() || config.shorten_below <= 0.0 {
+            return Err(PlanningError::OutOfRange { name: "shorten_below", value: config.shorten_below, min: 0.0, max: f64::INFINITY });
         }
         Ok(Adaptation { config, enabled, p: 0.0, response: 1.0, pending: None, reference: None })
     }
@@ -207,7 +216,10 @@ impl Adaptation {
             }
             let learned = commanded <= self.config.learn_below;
             // One push teaches at most half its own move: a single throw cannot swamp P.
-            let step = err.clamp(-self.config.max_step_fraction * commanded, self.config.max_step_fraction * commanded);
+            let mut step = err.clamp(-self.config.max_step_fraction * commanded, self.config.max_step_fraction * commanded);
+            if commanded > self.config.shorten_below {
+                step = step.max(-self.p.max(0.0));
+            }
             let clipped = learned && (self.add(step) || step != err);
             Ok(AdaptationEvent::Stroke { commanded, actual, stroke_error: err, p: self.p, clipped, learned })
         }
@@ -301,5 +313,33 @@ mod tests {
         let off = Adaptation::new(AdaptationConfig::THESIS, false).unwrap();
         assert_eq!(off.p(), 0.0);
         assert!(Adaptation::new(AdaptationConfig { miss_fraction: 1.5, ..AdaptationConfig::THESIS }, true).is_err());
+        assert!(Adaptation::new(AdaptationConfig { shorten_below: f64::NAN, ..AdaptationConfig::THESIS }, true).is_err());
+    }
+
+    #[test]
+    fn a_long_push_overshooting_undoes_a_lengthening_but_does_not_shorten() {
+        let cfg = AdaptationConfig { shorten_below: 30e-6, ..AdaptationConfig::THESIS };
+        // A 50 um push slides 7.5 um past its aim: with P at zero it teaches nothing.
+        let mut a = Adaptation::new(cfg, true).unwrap();
+        a.begin_cycle(c(50e-6, 0.0));
+        a.push_made(c(50e-6, 0.0), 50e-6).unwrap();
+        let e = a.model_after_push(c(7.5e-6, std::f64::consts::PI), 0.0).unwrap();
+        assert!(matches!(e, AdaptationEvent::Stroke { clipped: true, .. }), "{e:?}");
+        assert_eq!(a.p(), 0.0);
+        // A short one still may: the 7.5 um push after it, which went 1 um too far, takes P to -1 um.
+        a.push_made(c(7.5e-6, std::f64::consts::PI), 7.5e-6).unwrap();
+        a.model_after_push(c(1e-6, 0.0), 0.0).unwrap();
+        assert!((a.p() + 1e-6).abs() < 1e-12, "{}", a.p());
+        // Part 4's cycle 466 of `batch --seed 1000`: a 152 um push missed, P took its 131 um
+        // gap, and the next push moved 290 um for 150 asked; its overshoot takes P back down,
+        // but only to zero.
+        let mut h = Adaptation::new(cfg, true).unwrap();
+        h.begin_cycle(c(152e-6, 0.0));
+        h.push_made(c(152e-6, 0.0), 150e-6).unwrap();
+        h.model_after_push(c(152e-6, 0.0), 131e-6).unwrap();
+        assert!((h.p() - 131e-6).abs() < 1e-12);
+        h.push_made(c(152e-6, 0.0), 150e-6).unwrap();
+        h.model_after_push(c(138e-6, std::f64::consts::PI), 0.0).unwrap();
+        assert_eq!(h.p(), 0.0);
     }
 }
