@@ -30,12 +30,8 @@ fn main() {
         .into_par_iter()
         .map(|seed| {
             let mut spec = sweep::spec(&station, seed);
-            if let Some((lo, hi)) = masses {
-                // The draw's own mass fraction within the design range, mapped onto LO-HI.
-                let f = (spec.part.mass_kg / sweep::MASS_KG.0).ln() / (sweep::MASS_KG.1 / sweep::MASS_KG.0).ln();
-                spec.part.mass_kg = lo * (hi / lo).powf(f);
-                spec.part.description = format!("{} (mass {:.2} kg)", spec.part.description, spec.part.mass_kg);
-                spec.config = ringcenter_station::CycleConfig::new(&station, &spec.part);
+            if let Some(range) = masses {
+                sweep::with_mass_range(&station, &mut spec, range);
             }
             if let Some(b) = std::env::var("SHORTEN_BELOW").ok().and_then(|s| s.parse::<f64>().ok()) {
                 spec.config.adaptation_config.shorten_below = b * 1e-6;

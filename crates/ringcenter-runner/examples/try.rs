@@ -34,15 +34,12 @@ fn main() {
     let spec = match sweep_seed {
         Some(s) => {
             let mut spec = ringcenter_runner::sweep::spec(&station, s);
-            // MASS_KG=LO,HI: the draw's mass mapped onto LO-HI kg, as `range_sweep` does.
-            if let Some((lo, hi)) = std::env::var("MASS_KG").ok().and_then(|v| {
+            // MASS_KG=LO,HI: the draw's mass moved into LO-HI kg, as `range_sweep` does.
+            if let Some(range) = std::env::var("MASS_KG").ok().and_then(|v| {
                 let (lo, hi) = v.split_once(',')?;
                 Some((lo.trim().parse::<f64>().ok()?, hi.trim().parse::<f64>().ok()?))
             }) {
-                let f = (spec.part.mass_kg / ringcenter_runner::sweep::MASS_KG.0).ln()
-                    / (ringcenter_runner::sweep::MASS_KG.1 / ringcenter_runner::sweep::MASS_KG.0).ln();
-                spec.part.mass_kg = lo * (hi / lo).powf(f);
-                spec.config = CycleConfig::new(&station, &spec.part);
+                ringcenter_runner::sweep::with_mass_range(&station, &mut spec, range);
             }
             if let Some(b) = std::env::var("SHORTEN_BELOW").ok().and_then(|s| s.parse::<f64>().ok()) {
                 spec.config.adaptation_config.shorten_below = b * 1e-6;

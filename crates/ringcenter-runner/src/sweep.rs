@@ -65,9 +65,31 @@ pub fn spec(station: &StationPreset, seed: u64) -> RunSpec {
     RunSpec { station: station.clone(), part, true_part: None, config, seed, offset, direction, pacing: Default::default(), injections: Vec::new() }
 }
 
+/// `spec`'s draw with its mass moved into `lo`-`hi` kg at the same log fraction of the design
+/// range's masses, the rest of the draw unchanged (the examples' `MASS_KG=LO,HI`, to study one
+/// class of parts); the controller's configuration follows the new mass.
+pub fn with_mass_range(station: &StationPreset, spec: &mut RunSpec, (lo, hi): (f64, f64)) {
+    let f = (spec.part.mass_kg / MASS_KG.0).ln() / (MASS_KG.1 / MASS_KG.0).ln();
+    spec.part.mass_kg = lo * (hi / lo).powf(f);
+    spec.part.description = format!("{} (mass {:.2} kg)", spec.part.description, spec.part.mass_kg);
+    spec.config = CycleConfig::new(station, &spec.part);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_mass_range_keeps_the_rest_of_the_draw() {
+        let station = ringcenter_presets::load_station("thesis-prototype").unwrap();
+        for seed in 0..50 {
+            let mut s = spec(&station, seed);
+            let before = s.part.clone();
+            with_mass_range(&station, &mut s, (2.0, 10.0));
+            assert!(s.part.mass_kg >= 2.0 - 1e-9 && s.part.mass_kg <= 10.0 + 1e-9, "{}", s.part.mass_kg);
+            assert_eq!((s.part.outer_diameter_mm, s.part.mu_static, &s.part.form), (before.outer_diameter_mm, before.mu_static, &before.form));
+        }
+    }
 
     #[test]
     fn draws_stay_in_the_design_range_and_repeat() {
