@@ -8,8 +8,8 @@
 //! pushes they made from under 5 um (true), with their median and p95 times.
 use rayon::prelude::*;
 use ringcenter_presets::{load_part, load_station};
-use ringcenter_runner::batch::{cycle_seed, summarise};
-use ringcenter_runner::run::{parked, random_offset, run_cycle, RunSpec};
+use ringcenter_runner::batch::{cycle_spec, summarise};
+use ringcenter_runner::run::run_cycle;
 use ringcenter_station::CycleConfig;
 use std::collections::BTreeMap;
 
@@ -104,20 +104,8 @@ fn main() {
         let outs: Vec<_> = (0..cycles)
             .into_par_iter()
             .map(|k| {
-                let s = cycle_seed(seed, &part.name, k);
-                let (offset, direction) = random_offset(s, 1e-3, 20e-3);
-                let spec = RunSpec {
-                    station: if std::env::var("PARKED").is_ok() { parked(&station, &part, &config) } else { station.clone() },
-                    part: part.clone(),
-                    true_part: None,
-                    config: config.clone(),
-                    seed: s,
-                    offset,
-                    direction,
-                    pacing: Default::default(),
-                    injections: Vec::new(),
-                };
-                run_cycle(&spec).unwrap()
+                let parked = std::env::var("PARKED").is_ok();
+                run_cycle(&cycle_spec(&station, &part, &config, seed, k, (1e-3, 20e-3), parked)).unwrap()
             })
             .collect();
         let r = summarise(&part.name, &config, &outs);

@@ -17,14 +17,10 @@ fn main() {
     let first: u64 = a.get(1).and_then(|s| s.parse().ok()).unwrap_or(1000);
     let station = load_station("thesis-prototype").unwrap();
     let masses = std::env::var("MASS_KG").ok().map(|v| {
-        let range = v.split_once(',').and_then(|(lo, hi)| Some((lo.trim().parse::<f64>().ok()?, hi.trim().parse::<f64>().ok()?)));
-        match range {
-            Some((lo, hi)) if lo > 0.0 && hi >= lo => (lo, hi),
-            _ => {
-                eprintln!("MASS_KG={v:?}: expected LO,HI in kg with 0 < LO <= HI, e.g. MASS_KG=2,8");
-                std::process::exit(2);
-            }
-        }
+        sweep::parse_mass_range(&v).unwrap_or_else(|e| {
+            eprintln!("{e}");
+            std::process::exit(2)
+        })
     });
     let rows: Vec<_> = (first..first + n)
         .into_par_iter()

@@ -35,10 +35,11 @@ fn main() {
         Some(s) => {
             let mut spec = ringcenter_runner::sweep::spec(&station, s);
             // MASS_KG=LO,HI: the draw's mass moved into LO-HI kg, as `range_sweep` does.
-            if let Some(range) = std::env::var("MASS_KG").ok().and_then(|v| {
-                let (lo, hi) = v.split_once(',')?;
-                Some((lo.trim().parse::<f64>().ok()?, hi.trim().parse::<f64>().ok()?))
-            }) {
+            if let Ok(v) = std::env::var("MASS_KG") {
+                let range = ringcenter_runner::sweep::parse_mass_range(&v).unwrap_or_else(|e| {
+                    eprintln!("{e}");
+                    std::process::exit(2)
+                });
                 ringcenter_runner::sweep::with_mass_range(&station, &mut spec, range);
             }
             if let Some(b) = std::env::var("SHORTEN_BELOW").ok().and_then(|s| s.parse::<f64>().ok()) {

@@ -100,6 +100,25 @@ pub fn cycle_seed(seed: u64, part: &str, k: usize) -> u64 {
     (seed.wrapping_mul(1_000_003) ^ h).wrapping_add(k as u64)
 }
 
+/// Cycle `k` of `part` in a batch seeded `seed`, as the batch runs it: its seed
+/// ([`cycle_seed`]), an offset drawn from `offsets` (min, max; m) in a uniform direction, from
+/// the station's home or parked ([`crate::run::parked`]).
+pub fn cycle_spec(station: &StationPreset, part: &PartPreset, config: &CycleConfig, seed: u64, k: usize, offsets: (f64, f64), start_parked: bool) -> RunSpec {
+    let seed = cycle_seed(seed, &part.name, k);
+    let (offset, direction) = random_offset(seed, offsets.0, offsets.1);
+    RunSpec {
+        station: if start_parked { crate::run::parked(station, part, config) } else { station.clone() },
+        part: part.clone(),
+        true_part: None,
+        config: config.clone(),
+        seed,
+        offset,
+        direction,
+        pacing: Pacing::default(),
+        injections: Vec::new(),
+    }
+}
+
 /// The seed of a cycle of the batches before seeds followed part names (row `part_index` of
 /// the batch's `--part` list): regression tests keep the cycles they were found on.
 pub fn legacy_cycle_seed(seed: u64, part_index: usize, k: usize) -> u64 {
@@ -186,20 +205,7 @@ pub fn run_batch_cycles_keeping(
     let mut jobs: Vec<(usize, usize, RunSpec)> = Vec::with_capacity(spec.parts.len() * spec.cycles);
     for (i, (part, config)) in spec.parts.iter().enumerate() {
         for k in 0..spec.cycles {
-            let seed = cycle_seed(spec.seed, &part.name, k);
-            let (offset, direction) = random_offset(seed, spec.offset_min, spec.offset_max);
-            let run = RunSpec {
-                station: if spec.start_parked { crate::run::parked(&spec.station, part, config) } else { spec.station.clone() },
-                part: part.clone(),
-                true_part: None,
-                config: config.clone(),
-                seed,
-                offset,
-                direction,
-                pacing: Pacing::default(),
-                injections: Vec::new(),
-            };
-            jobs.push((i, k, run));
+            jobs.push((i, k, cycle_spec(&spec.station, part, config, spec.seed, k, (spec.offset_min, spec.offset_max), spec.start_parked)));
         }
     }
     jobs.sort_by(|a, b| b.2.part.mass_kg.total_cmp(&a.2.part.mass_kg).then(b.2.offset.total_cmp(&a.2.offset)));

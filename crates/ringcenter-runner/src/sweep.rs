@@ -65,6 +65,15 @@ pub fn spec(station: &StationPreset, seed: u64) -> RunSpec {
     RunSpec { station: station.clone(), part, true_part: None, config, seed, offset, direction, pacing: Default::default(), injections: Vec::new() }
 }
 
+/// The examples' `MASS_KG` setting, `LO,HI` in kg with 0 < LO <= HI.
+pub fn parse_mass_range(v: &str) -> Result<(f64, f64), String> {
+    let range = v.split_once(',').and_then(|(lo, hi)| Some((lo.trim().parse::<f64>().ok()?, hi.trim().parse::<f64>().ok()?)));
+    match range {
+        Some((lo, hi)) if lo > 0.0 && hi >= lo && hi.is_finite() => Ok((lo, hi)),
+        _ => Err(format!("MASS_KG={v:?}: expected LO,HI in kg with 0 < LO <= HI, e.g. MASS_KG=2,8")),
+    }
+}
+
 /// `spec`'s draw with its mass moved into `lo`-`hi` kg at the same log fraction of the design
 /// range's masses, the rest of the draw unchanged (the examples' `MASS_KG=LO,HI`, to study one
 /// class of parts); the controller's configuration follows the new mass.
@@ -88,6 +97,10 @@ mod tests {
             with_mass_range(&station, &mut s, (2.0, 10.0));
             assert!(s.part.mass_kg >= 2.0 - 1e-9 && s.part.mass_kg <= 10.0 + 1e-9, "{}", s.part.mass_kg);
             assert_eq!((s.part.outer_diameter_mm, s.part.mu_static, &s.part.form), (before.outer_diameter_mm, before.mu_static, &before.form));
+        }
+        assert_eq!(parse_mass_range(" 2, 8"), Ok((2.0, 8.0)));
+        for bad in ["8,2", "0,2", "2", "a,b", "2,inf"] {
+            assert!(parse_mass_range(bad).unwrap_err().contains(bad), "{bad}");
         }
     }
 
